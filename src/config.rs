@@ -1,0 +1,493 @@
+//! Configuration: every parameter of the model with its default, read from `config.toml`
+//! files (which override only what they name) and `--set KEY=VALUE`, then validated once.
+//!
+//! The shipped `config.toml` documents the defaults and parses to exactly `Config::default()`.
+
+use crate::physics::cabin::{AmbientParams, CabinParams};
+use crate::physics::control::ControlParams;
+use crate::physics::convection::ConvectionParams;
+use crate::physics::hvac::HvacParams;
+use crate::physics::occupants::OccupantParams;
+use crate::physics::powertrain::{EngineParams, EvParams};
+use crate::physics::sun::SunParams;
+use crate::physics::surface::Surfaces;
+use crate::physics::vehicle::VehicleParams;
+use crate::physics::ventilation::VentilationParams;
+use serde::{Deserialize, Serialize};
+use toml::{Table, Value};
+
+/// The documented defaults, embedded so the binary runs anywhere.
+pub const DEFAULT_CONFIG_TOML: &str = include_str!("../config.toml");
+
+/// Keys that have no default value (absent means "derive it"), so they do not appear when
+/// the defaults are serialised but are still known.
+const OPTIONAL_KEYS: [&str; 2] = ["cabin.t_init_c", "engine.t_coolant_init_c"];
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimParams {
+    /// Fixed integration step, s (0.01..1).
+    pub dt_s: f64,
+}
+
+impl Default for SimParams {
+    fn default() -> Self {
+        Self { dt_s: 0.1 }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RouteKind {
+    /// A straight road at `heading_deg`.
+    Straight,
+    /// Laps of the track named by `track`.
+    Track,
+}
+
+/// Where a cycle without geometry of its own is driven (config section `[route]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RouteParams {
+    pub kind: RouteKind,
+    /// Heading of the straight road, degrees counter-clockwise from east (90 = north).
+    pub heading_deg: f64,
+    /// Track for `kind = "track"`: `lap` (the shipped circuit) or a track file's path.
+    pub track: String,
+}
+
+impl Default for RouteParams {
+    fn default() -> Self {
+        Self {
+            kind: RouteKind::Straight,
+            heading_deg: 0.0,
+            track: "lap".into(),
+        }
+    }
+}
+
+/// Every parameter of a run.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    pub sim: SimParams,
+    pub ambient: AmbientParams,
+    pub cabin: CabinParams,
+    pub surfaces: Surfaces,
+    pub occupants: OccupantParams,
+    pub ventilation: VentilationParams,
+    pub hvac: HvacParams,
+    pub control: ControlParams,
+    pub convection: ConvectionParams,
+    pub sun: SunParams,
+    pub vehicle: VehicleParams,
+    pub engine: EngineParams,
+    pub ev: EvParams,
+    pub route: RouteParams,
+}
+
+/// `Err` naming the key and the value when `v` is outside `lo..=hi` or not finite.
+pub fn check_range(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(format!(
+            "{key} = {v} is out of range (allowed {lo} to {hi})"
+        ))
+    }
+}
+
+impl Config {
+    pub fn validate(&self) -> Result<(), String> {
+        check_range("sim.dt_s", self.sim.dt_s, 0.001, 1.0)?;
+        self.ambient.validate()?;
+        self.cabin.validate()?;
+        self.surfaces.validate()?;
+        self.occupants.validate()?;
+        self.ventilation.validate()?;
+        self.hvac.validate()?;
+        self.control.validate(self.hvac.fan_max_kg_s)?;
+        self.convection.validate()?;
+        self.sun.validate()?;
+        self.vehicle.validate()?;
+        self.engine.validate()?;
+        self.ev.validate()?;
+        check_range("route.heading_deg", self.route.heading_deg, -360.0, 360.0)
+    }
+
+    /// The defaults as a TOML table (the base every override is merged onto).
+    pub fn default_table() -> Table {
+        match Value::try_from(Config::default()) {
+            Ok(Value::Table(t)) => t,
+            _ => unreachable!("Config serialises to a table"),
+        }
+    }
+}
+
+/// Builds a `Config` from layers: defaults, then files, then `--set` overrides.
+#[derive(Debug, Clone, Default)]
+pub struct ConfigBuilder {
+    overrides: Table,
+    /// Where each key came from, for messages: (dotted key, source, line).
+    origins: Vec<(String, String, Option<usize>)>,
+}
+
+impl ConfigBuilder {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Layer a config file's text; `source` names it in messages.
+    pub fn file_text(&mut self, source: &str, text: &str) -> Result<&mut Self, String> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let table: Table = text.parse().map_err(|e: toml::de::Error| {
+            let line = e.span().map(|s| line_of(text, s.start));
+            match line {
+                Some(l) => format!("{source}: line {l}: {}", e.message()),
+                None => format!("{source}: {}", e.message()),
+            }
+        })?;
+        let mut leaves = Vec::new();
+        flatten("", &table, &mut leaves);
+        for (key, _) in leaves {
+            let line = find_key_line(text, &key);
+            self.origins.push((key, source.to_string(), line));
+        }
+        merge(&mut self.overrides, table);
+        Ok(self)
+    }
+
+    /// Layer a config file from disk.
+    pub fn file(&mut self, path: &std::path::Path) -> Result<&mut Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        self.file_text(&path.display().to_string(), &text)
+    }
+
+    /// Layer one `KEY=VALUE`.
+    pub fn set(&mut self, assignment: &str) -> Result<&mut Self, String> {
+        let (key, value) =
+            parse_assignment(assignment).map_err(|e| format!("--set {assignment}: {e}"))?;
+        let mut t = Table::new();
+        insert_path(&mut t, &key, value);
+        self.origins
+            .push((key, format!("--set {assignment}"), None));
+        merge(&mut self.overrides, t);
+        Ok(self)
+    }
+
+    pub fn build(&self) -> Result<Config, String> {
+        let mut base = Config::default_table();
+        let mut leaves = Vec::new();
+        flatten("", &self.overrides, &mut leaves);
+        for (key, _) in &leaves {
+            if !key_known(&base, key) {
+                return Err(format!(
+                    "{}: unknown key `{key}`{}",
+                    self.origin(key),
+                    suggest(&base, key)
+                ));
+            }
+        }
+        merge(&mut base, self.overrides.clone());
+        let cfg: Config = Value::Table(base.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                // Find the leaf whose value the model cannot take, to name it.
+                for (key, value) in &leaves {
+                    let mut probe = Config::default_table();
+                    let mut one = Table::new();
+                    insert_path(&mut one, key, value.clone());
+                    merge(&mut probe, one);
+                    if let Err(e1) = Value::Table(probe).try_into::<Config>() {
+                        return format!(
+                            "{}: `{key}` = {value}: {}",
+                            self.origin(key),
+                            e1.message()
+                        );
+                    }
+                }
+                e.message().to_string()
+            })?;
+        cfg.validate().map_err(|msg| {
+            let key = msg.split(' ').next().unwrap_or("");
+            if self.origins.iter().any(|(k, _, _)| k == key) {
+                format!("{}: {msg}", self.origin(key))
+            } else {
+                msg
+            }
+        })?;
+        Ok(cfg)
+    }
+
+    fn origin(&self, key: &str) -> String {
+        match self.origins.iter().rev().find(|(k, _, _)| k == key) {
+            Some((_, src, Some(line))) => format!("{src}: line {line}"),
+            Some((_, src, None)) => src.clone(),
+            None => "config".into(),
+        }
+    }
+}
+
+/// Split `a.b.c=VALUE`; VALUE is read as a TOML value (`true`, `0.1`, `"x"`, `[1, 2]`) or,
+/// failing that, as a bare string (`control.mode=auto`).
+pub fn parse_assignment(s: &str) -> Result<(String, Value), String> {
+    let (k, v) = s.split_once('=').ok_or("expected KEY=VALUE")?;
+    let key = k.trim();
+    if key.is_empty() || key.split('.').any(|p| p.trim().is_empty()) {
+        return Err(format!("bad key `{key}`"));
+    }
+    Ok((key.to_string(), parse_value(v.trim())))
+}
+
+/// A TOML value from text, or the text itself as a string.
+pub fn parse_value(v: &str) -> Value {
+    match format!("v = {v}").parse::<Table>() {
+        Ok(mut t) => t.remove("v").unwrap_or(Value::String(v.into())),
+        Err(_) => Value::String(v.to_string()),
+    }
+}
+
+fn key_known(base: &Table, key: &str) -> bool {
+    if OPTIONAL_KEYS.contains(&key) {
+        return true;
+    }
+    let mut cur = base;
+    let parts: Vec<&str> = key.split('.').collect();
+    for (i, p) in parts.iter().enumerate() {
+        match cur.get(*p) {
+            Some(Value::Table(t)) if i + 1 < parts.len() => cur = t,
+            Some(Value::Table(_)) => return false, // a section given a plain value
+            Some(_) => return i + 1 == parts.len(),
+            None => return false,
+        }
+    }
+    false
+}
+
+fn suggest(base: &Table, key: &str) -> String {
+    let (section, _) = key.rsplit_once('.').unwrap_or(("", key));
+    let mut cur = base;
+    if !section.is_empty() {
+        for p in section.split('.') {
+            match cur.get(p) {
+                Some(Value::Table(t)) => cur = t,
+                _ => return String::new(),
+            }
+        }
+    }
+    let mut names: Vec<String> = cur.keys().cloned().collect();
+    for k in OPTIONAL_KEYS {
+        if let Some((s, leaf)) = k.rsplit_once('.')
+            && s == section
+        {
+            names.push(leaf.to_string());
+        }
+    }
+    names.sort();
+    let place = if section.is_empty() {
+        "top level".to_string()
+    } else {
+        format!("[{section}]")
+    };
+    format!(" (known keys in {place}: {})", names.join(", "))
+}
+
+/// Dotted paths of every leaf (non-table value) in a table.
+pub fn flatten(prefix: &str, t: &Table, out: &mut Vec<(String, Value)>) {
+    for (k, v) in t {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            Value::Table(sub) => flatten(&key, sub, out),
+            _ => out.push((key, v.clone())),
+        }
+    }
+}
+
+/// Deep-merge `over` into `base`; tables merge, everything else replaces.
+pub fn merge(base: &mut Table, over: Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(Value::Table(b)), Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+fn insert_path(t: &mut Table, key: &str, value: Value) {
+    let mut parts = key.split('.').map(str::trim).peekable();
+    let mut cur = t;
+    while let Some(p) = parts.next() {
+        if parts.peek().is_none() {
+            cur.insert(p.to_string(), value);
+            return;
+        }
+        let entry = cur
+            .entry(p.to_string())
+            .or_insert_with(|| Value::Table(Table::new()));
+        if !entry.is_table() {
+            *entry = Value::Table(Table::new());
+        }
+        cur = entry.as_table_mut().expect("just made a table");
+    }
+}
+
+/// 1-based line of a byte offset.
+pub fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())]
+        .bytes()
+        .filter(|b| *b == b'\n')
+        .count()
+        + 1
+}
+
+/// Line where a dotted key is assigned in TOML text (tracking `[section]` headers).
+pub fn find_key_line(text: &str, key: &str) -> Option<usize> {
+    let mut section = String::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.starts_with('[') {
+            section = line
+                .trim_matches(|c| c == '[' || c == ']')
+                .trim()
+                .to_string();
+            continue;
+        }
+        if let Some((k, _)) = line.split_once('=') {
+            let k: String = k
+                .trim()
+                .split('.')
+                .map(|p| p.trim().trim_matches('"'))
+                .collect::<Vec<_>>()
+                .join(".");
+            let full = if section.is_empty() {
+                k
+            } else {
+                format!("{section}.{k}")
+            };
+            if full == key {
+                return Some(i + 1);
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_config_is_exactly_the_defaults() {
+        let mut b = ConfigBuilder::new();
+        b.file_text("config.toml", DEFAULT_CONFIG_TOML).unwrap();
+        assert_eq!(b.build().unwrap(), Config::default());
+        // And read strictly on its own, it names every key the defaults have.
+        let strict: Config = toml::from_str(DEFAULT_CONFIG_TOML).unwrap();
+        assert_eq!(strict, Config::default());
+        let mut shipped = Vec::new();
+        flatten(
+            "",
+            &DEFAULT_CONFIG_TOML.parse::<Table>().unwrap(),
+            &mut shipped,
+        );
+        let mut all = Vec::new();
+        flatten("", &Config::default_table(), &mut all);
+        for (k, _) in &all {
+            assert!(
+                shipped.iter().any(|(s, _)| s == k),
+                "config.toml does not document `{k}`"
+            );
+        }
+    }
+
+    #[test]
+    fn user_file_overrides_only_what_it_names() {
+        let mut b = ConfigBuilder::new();
+        b.file_text(
+            "user.toml",
+            "[hvac]\nfan_kg_s = 0.1\n[surfaces.roof]\narea_m2 = 1.5\n",
+        )
+        .unwrap();
+        let c = b.build().unwrap();
+        let d = Config::default();
+        assert_eq!(c.hvac.fan_kg_s, 0.1);
+        assert_eq!(c.surfaces.roof.area_m2, 1.5);
+        assert_eq!(c.surfaces.roof.mass_kg, d.surfaces.roof.mass_kg);
+        assert_eq!(c.hvac.ac, d.hvac.ac);
+    }
+
+    #[test]
+    fn required_keys_exist() {
+        let mut b = ConfigBuilder::new();
+        for s in [
+            "ambient.t_c=35",
+            "ambient.rh=0.4",
+            "hvac.fan_kg_s=0.1",
+            "hvac.heat=0.5",
+            "hvac.ac=false",
+            "hvac.recirc=true",
+            "control.mode=auto",
+            "control.setpoint_c=21",
+            "convection.model=constant",
+            "vehicle.powertrain=ev",
+            "sim.dt_s=0.05",
+            "cabin.t_init_c=60",
+        ] {
+            b.set(s).unwrap();
+        }
+        let c = b.build().unwrap();
+        assert_eq!(c.ambient.t_c, 35.0);
+        assert!(c.hvac.recirc && !c.hvac.ac);
+        assert_eq!(c.control.mode, crate::physics::control::ControlMode::Auto);
+        assert_eq!(c.cabin.t_init_c, Some(60.0));
+        assert_eq!(c.sim.dt_s, 0.05);
+    }
+
+    #[test]
+    fn errors_name_file_line_key_and_value() {
+        let mut b = ConfigBuilder::new();
+        b.file_text("my.toml", "# comment\n[hvac]\nfan_kgs = 0.1\n")
+            .unwrap();
+        let e = b.build().unwrap_err();
+        assert!(
+            e.contains("my.toml: line 3") && e.contains("hvac.fan_kgs") && e.contains("fan_kg_s"),
+            "{e}"
+        );
+
+        let mut b = ConfigBuilder::new();
+        b.file_text("my.toml", "[hvac]\nheat = 1.5\n").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(
+            e.contains("my.toml: line 2") && e.contains("hvac.heat = 1.5"),
+            "{e}"
+        );
+
+        let mut b = ConfigBuilder::new();
+        b.file_text("my.toml", "[hvac]\n\nac = \"yes\"\n").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(e.contains("line 3") && e.contains("hvac.ac"), "{e}");
+
+        let mut b = ConfigBuilder::new();
+        let e = b.file_text("my.toml", "[hvac\nac = true\n").unwrap_err();
+        assert!(e.contains("my.toml: line 1"), "{e}");
+
+        let mut b = ConfigBuilder::new();
+        b.set("control.mode=turbo").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(
+            e.contains("--set control.mode=turbo") && e.contains("control.mode"),
+            "{e}"
+        );
+
+        let mut b = ConfigBuilder::new();
+        b.set("sim.dt_s=5").unwrap();
+        assert!(b.build().unwrap_err().contains("sim.dt_s = 5"));
+        assert!(ConfigBuilder::new().set("novalue").is_err());
+    }
+}

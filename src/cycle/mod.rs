@@ -1,0 +1,414 @@
+//! Drive cycles: speed against time, read from files or generated, with derived distance and
+//! statistics, and sampled by the engine at any instant.
+
+pub mod lap;
+pub mod nedc;
+pub mod read;
+pub mod route;
+pub mod track;
+
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+pub use read::CycleError;
+
+/// A drive cycle: strictly increasing times from 0, speeds ≥ 0, optional grade and geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cycle {
+    pub name: String,
+    pub time_s: Vec<f64>,
+    pub speed_mps: Vec<f64>,
+    /// Road grade per sample (rise over run); empty means flat.
+    pub grade: Vec<f64>,
+    /// Position per sample, m, when the file gives it.
+    pub xy_m: Option<(Vec<f64>, Vec<f64>)>,
+    /// The track a generated lap runs on (its pose comes from distance along it).
+    pub track: Option<track::Track>,
+    /// Cumulative distance at each sample (trapezoid rule), m.
+    pub distance_m: Vec<f64>,
+}
+
+/// Where the cycle is at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CycleSample {
+    pub speed_mps: f64,
+    pub accel_mps2: f64,
+    pub distance_m: f64,
+    pub grade: f64,
+    /// Index of the segment the instant falls in.
+    pub index: usize,
+}
+
+/// Published-style statistics of a cycle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CycleStats {
+    pub name: String,
+    pub duration_s: f64,
+    pub distance_m: f64,
+    pub max_speed_mps: f64,
+    pub mean_speed_mps: f64,
+    /// Share of the time spent standing (speed below 0.1 m/s), 0..1.
+    pub idle_share: f64,
+    pub samples: usize,
+    pub source: String,
+}
+
+impl Cycle {
+    /// Build from validated columns; fills the distance.
+    pub fn new(name: impl Into<String>, time_s: Vec<f64>, speed_mps: Vec<f64>) -> Self {
+        let mut c = Cycle {
+            name: name.into(),
+            time_s,
+            speed_mps,
+            grade: Vec::new(),
+            xy_m: None,
+            track: None,
+            distance_m: Vec::new(),
+        };
+        c.fill_distance();
+        c
+    }
+
+    pub fn fill_distance(&mut self) {
+        let mut d = Vec::with_capacity(self.time_s.len());
+        let mut acc = 0.0;
+        d.push(0.0);
+        for i in 1..self.time_s.len() {
+            acc += 0.5
+                * (self.speed_mps[i] + self.speed_mps[i - 1])
+                * (self.time_s[i] - self.time_s[i - 1]);
+            d.push(acc);
+        }
+        self.distance_m = d;
+    }
+
+    pub fn duration_s(&self) -> f64 {
+        *self.time_s.last().unwrap_or(&0.0)
+    }
+
+    pub fn total_distance_m(&self) -> f64 {
+        *self.distance_m.last().unwrap_or(&0.0)
+    }
+
+    /// The cycle driven `n` times back to back.
+    pub fn repeated(&self, n: usize) -> Cycle {
+        if n <= 1 {
+            return self.clone();
+        }
+        let len = self.time_s.len();
+        let dur = self.duration_s();
+        let mut t = Vec::with_capacity(len * n);
+        let mut v = Vec::with_capacity(len * n);
+        let mut g = Vec::new();
+        let mut xy = self.xy_m.as_ref().map(|_| (Vec::new(), Vec::new()));
+        for k in 0..n {
+            // Later copies skip their first sample, which coincides with the previous end.
+            let start = if k == 0 { 0 } else { 1 };
+            for i in start..len {
+                t.push(self.time_s[i] + k as f64 * dur);
+                v.push(self.speed_mps[i]);
+                if !self.grade.is_empty() {
+                    g.push(self.grade[i]);
+                }
+                if let (Some((x, y)), Some((xs, ys))) = (&self.xy_m, xy.as_mut()) {
+                    xs.push(x[i]);
+                    ys.push(y[i]);
+                }
+            }
+        }
+        let mut c = Cycle::new(format!("{}x{}", self.name, n), t, v);
+        c.grade = g;
+        c.xy_m = xy;
+        c.track = self.track.clone();
+        c
+    }
+
+    /// Sample at time `t_s`, starting the segment search at `hint` (the last index), so a
+    /// forward-stepping caller pays O(1). Outside the cycle the end values hold, at rest.
+    pub fn sample(&self, t_s: f64, hint: usize) -> CycleSample {
+        let n = self.time_s.len();
+        if t_s >= self.time_s[n - 1] {
+            return CycleSample {
+                speed_mps: self.speed_mps[n - 1],
+                accel_mps2: 0.0,
+                distance_m: self.distance_m[n - 1]
+                    + self.speed_mps[n - 1] * (t_s - self.time_s[n - 1]),
+                grade: self.grade.last().copied().unwrap_or(0.0),
+                index: n - 1,
+            };
+        }
+        let mut i = hint.min(n - 2);
+        if self.time_s[i] > t_s {
+            i = self.time_s.partition_point(|&x| x <= t_s).saturating_sub(1);
+        }
+        while self.time_s[i + 1] <= t_s {
+            i += 1;
+        }
+        let (t0, t1) = (self.time_s[i], self.time_s[i + 1]);
+        let (v0, v1) = (self.speed_mps[i], self.speed_mps[i + 1]);
+        let a = (v1 - v0) / (t1 - t0);
+        let tau = t_s - t0;
+        CycleSample {
+            speed_mps: v0 + a * tau,
+            accel_mps2: a,
+            distance_m: self.distance_m[i] + v0 * tau + 0.5 * a * tau * tau,
+            grade: if self.grade.is_empty() {
+                0.0
+            } else {
+                self.grade[i]
+            },
+            index: i,
+        }
+    }
+
+    pub fn stats(&self, source: &str) -> CycleStats {
+        let dur = self.duration_s();
+        let mut idle = 0.0;
+        for i in 1..self.time_s.len() {
+            // Time within each segment below 0.1 m/s (linear between samples).
+            let (v0, v1) = (self.speed_mps[i - 1], self.speed_mps[i]);
+            let dt = self.time_s[i] - self.time_s[i - 1];
+            let lim = 0.1;
+            idle += if v0 < lim && v1 < lim {
+                dt
+            } else if v0 >= lim && v1 >= lim {
+                0.0
+            } else {
+                dt * ((lim - v0.min(v1)) / (v0 - v1).abs())
+            };
+        }
+        let dist = self.total_distance_m();
+        CycleStats {
+            name: self.name.clone(),
+            duration_s: dur,
+            distance_m: dist,
+            max_speed_mps: self.speed_mps.iter().cloned().fold(0.0, f64::max),
+            mean_speed_mps: if dur > 0.0 { dist / dur } else { 0.0 },
+            idle_share: if dur > 0.0 { idle / dur } else { 0.0 },
+            samples: self.time_s.len(),
+            source: source.to_string(),
+        }
+    }
+}
+
+/// The shipped cycles, embedded: (name, description, CSV text).
+pub const SHIPPED: [(&str, &str, &str); 9] = [
+    (
+        "udds",
+        "EPA UDDS (FTP-72), city",
+        include_str!("../../cycles/udds.csv"),
+    ),
+    (
+        "ftp75",
+        "EPA FTP-75 (UDDS + first 505 s)",
+        include_str!("../../cycles/ftp75.csv"),
+    ),
+    (
+        "us06",
+        "EPA US06 (SFTP), aggressive",
+        include_str!("../../cycles/us06.csv"),
+    ),
+    (
+        "hwfet",
+        "EPA HWFET, highway",
+        include_str!("../../cycles/hwfet.csv"),
+    ),
+    (
+        "wltc3b",
+        "WLTC class 3b",
+        include_str!("../../cycles/wltc3b.csv"),
+    ),
+    (
+        "artemis_urban",
+        "CADC / Artemis urban",
+        include_str!("../../cycles/artemis_urban.csv"),
+    ),
+    (
+        "artemis_road",
+        "CADC / Artemis rural road",
+        include_str!("../../cycles/artemis_road.csv"),
+    ),
+    (
+        "artemis_motorway130",
+        "CADC / Artemis motorway 130",
+        include_str!("../../cycles/artemis_motorway130.csv"),
+    ),
+    (
+        "artemis_motorway150",
+        "CADC / Artemis motorway 150",
+        include_str!("../../cycles/artemis_motorway150.csv"),
+    ),
+];
+
+/// The shipped lap track definition.
+pub const LAP_TOML: &str = include_str!("../../cycles/lap.toml");
+
+/// Names every `--cycle` accepts without a path, generated ones included.
+pub fn builtin_names() -> Vec<&'static str> {
+    let mut v: Vec<&str> = SHIPPED.iter().map(|s| s.0).collect();
+    v.push("nedc");
+    v.push("lap");
+    v
+}
+
+/// Load a cycle by shipped name, by a name in the user's `cycles/` folder (`NAME.csv` or
+/// `NAME.txt`, e.g. the EPA's `sc03.txt`), or by path.
+pub fn load(spec: &str, cycles_dir: &Path) -> Result<Cycle, String> {
+    if let Some((name, _, text)) = SHIPPED.iter().find(|s| s.0 == spec) {
+        return read::parse(name, text).map_err(|e| e.to_string());
+    }
+    match spec {
+        "nedc" => return Ok(nedc::nedc()),
+        "lap" => {
+            let t = track::TrackDef::parse("cycles/lap.toml", LAP_TOML)?;
+            return lap::lap_cycle("lap", &t).map_err(|e| format!("cycles/lap.toml: {e}"));
+        }
+        _ => {}
+    }
+    let candidates: Vec<PathBuf> = if spec.contains('/') || spec.contains('.') {
+        vec![PathBuf::from(spec)]
+    } else {
+        vec![
+            cycles_dir.join(format!("{spec}.csv")),
+            cycles_dir.join(format!("{spec}.txt")),
+            cycles_dir.join(format!("{spec}.toml")),
+        ]
+    };
+    for p in &candidates {
+        if p.is_file() {
+            return load_path(p);
+        }
+    }
+    Err(format!(
+        "unknown cycle `{spec}`: not one of {} and no file {}",
+        builtin_names().join(", "),
+        candidates
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(" or ")
+    ))
+}
+
+/// Load a cycle file: a CSV or EPA text trace, or a `.toml` track (driven as a lap).
+pub fn load_path(p: &Path) -> Result<Cycle, String> {
+    let file = p.display().to_string();
+    let name = p
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| file.clone());
+    let bytes = std::fs::read(p).map_err(|e| format!("{file}: {e}"))?;
+    let text = String::from_utf8(bytes).map_err(|e| format!("{file}: not UTF-8 text ({e})"))?;
+    if p.extension().is_some_and(|e| e == "toml") {
+        let t = track::TrackDef::parse(&file, &text)?;
+        return lap::lap_cycle(&name, &t).map_err(|e| format!("{file}: {e}"));
+    }
+    read::parse(&name, &text).map_err(|e| CycleError { file, ..e }.to_string())
+}
+
+/// Every cycle `cabin cycles` lists: the shipped and generated ones, then the user's files in
+/// `cycles_dir` that are not shipped ones.
+pub fn list(cycles_dir: &Path) -> Vec<Result<CycleStats, String>> {
+    let mut out = Vec::new();
+    for name in builtin_names() {
+        out.push(load(name, cycles_dir).map(|c| c.stats("shipped")));
+    }
+    if let Ok(rd) = std::fs::read_dir(cycles_dir) {
+        let mut extra: Vec<PathBuf> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                let stem = p
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                let ext_ok = p
+                    .extension()
+                    .is_some_and(|e| e == "csv" || e == "txt" || e == "toml");
+                ext_ok && !builtin_names().contains(&stem.as_str())
+            })
+            .collect();
+        extra.sort();
+        for p in extra {
+            out.push(load_path(&p).map(|c| c.stats(&p.display().to_string())));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stats(name: &str) -> CycleStats {
+        load(name, Path::new("/nonexistent"))
+            .unwrap()
+            .stats("shipped")
+    }
+
+    #[test]
+    fn shipped_cycles_match_published_figures() {
+        // (name, duration s, distance km, max km/h) — EPA and UNECE figures (PROVENANCE.md).
+        let want = [
+            ("udds", 1369.0, 11.99, 91.25),
+            ("hwfet", 765.0, 16.51, 96.4),
+            ("us06", 600.0, 12.89, 129.2),
+            ("ftp75", 1874.0, 17.77, 91.25),
+            ("wltc3b", 1800.0, 23.27, 131.3),
+            ("artemis_urban", 993.0, 4.87, 57.7),
+            ("artemis_road", 1081.0, 17.27, 111.5),
+            ("artemis_motorway130", 1067.0, 28.74, 131.8),
+            ("artemis_motorway150", 1067.0, 29.55, 150.4),
+        ];
+        for (name, dur, km, vmax) in want {
+            let s = stats(name);
+            assert_eq!(s.duration_s, dur, "{name}");
+            assert!(
+                (s.distance_m / 1e3 - km).abs() < 0.01,
+                "{name}: {} km",
+                s.distance_m / 1e3
+            );
+            assert!(
+                (s.max_speed_mps * 3.6 - vmax).abs() < 0.15,
+                "{name}: {} km/h",
+                s.max_speed_mps * 3.6
+            );
+        }
+        // UDDS: EPA gives an average of 31.5 km/h (19.6 mph) and about 19 % standing.
+        let u = stats("udds");
+        assert!((u.mean_speed_mps * 3.6 - 31.5).abs() < 0.1);
+        assert!(
+            u.idle_share > 0.17 && u.idle_share < 0.20,
+            "{}",
+            u.idle_share
+        );
+    }
+
+    #[test]
+    fn sampling_is_continuous_and_integrates_to_the_distance() {
+        let c = load("udds", Path::new(".")).unwrap();
+        let mut hint = 0;
+        let (mut d_num, mut last) = (0.0, c.sample(0.0, 0));
+        let dt = 0.1;
+        for k in 1..=13690 {
+            let s = c.sample(k as f64 * dt, hint);
+            hint = s.index;
+            d_num += 0.5 * (s.speed_mps + last.speed_mps) * dt;
+            assert!((s.distance_m - last.distance_m) >= -1e-9);
+            last = s;
+        }
+        assert!((last.distance_m - c.total_distance_m()).abs() < 1e-6);
+        assert!((d_num - c.total_distance_m()).abs() < 1e-6);
+        // A hint past the instant still finds it.
+        let s = c.sample(5.5, 1000);
+        assert_eq!(s.index, 5);
+    }
+
+    #[test]
+    fn repeat_concatenates() {
+        let c = load("us06", Path::new(".")).unwrap();
+        let r = c.repeated(3);
+        assert_eq!(r.duration_s(), 1800.0);
+        assert!((r.total_distance_m() - 3.0 * c.total_distance_m()).abs() < 1e-6);
+        assert!(r.time_s.windows(2).all(|w| w[1] > w[0]));
+    }
+}

@@ -1,0 +1,462 @@
+//! Readers for speed traces: CSV whose header names the units (the project's
+//! `time_s,speed_mps`, `speed [km/h]`, `speed_mph`, …), FASTSim's column names, and the EPA's
+//! published schedule text (two header lines, then seconds and mph, tab separated).
+
+use super::Cycle;
+use std::fmt;
+
+/// The most rows a cycle file may have (≈ 23 days at 1 Hz); longer is refused, not truncated.
+pub const MAX_ROWS: usize = 2_000_000;
+
+/// A cycle input error with the file, line and field it concerns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleError {
+    pub file: String,
+    pub line: Option<usize>,
+    pub field: Option<String>,
+    pub msg: String,
+}
+
+impl fmt::Display for CycleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(l) = self.line {
+            write!(f, ": line {l}")?;
+        }
+        if let Some(c) = &self.field {
+            write!(f, ": column `{c}`")?;
+        }
+        write!(f, ": {}", self.msg)
+    }
+}
+
+fn err(line: Option<usize>, field: Option<&str>, msg: impl Into<String>) -> CycleError {
+    CycleError {
+        file: String::new(),
+        line,
+        field: field.map(str::to_string),
+        msg: msg.into(),
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Role {
+    Time,
+    Speed,
+    Grade,
+    X,
+    Y,
+}
+
+/// Recognise a header cell: its role and the factor to SI (s, m/s, fraction, m).
+fn column(cell: &str) -> Result<Option<(Role, f64)>, String> {
+    let c = cell.trim().trim_matches('"').trim().to_ascii_lowercase();
+    // FASTSim names first.
+    match c.as_str() {
+        "cycsecs" | "time_seconds" => return Ok(Some((Role::Time, 1.0))),
+        "cycmps" | "speed_meters_per_second" => return Ok(Some((Role::Speed, 1.0))),
+        "cycgrade" => return Ok(Some((Role::Grade, 1.0))),
+        _ => {}
+    }
+    // `name [unit]`, `name (unit)`, `name_unit`, or a bare name.
+    let (name, unit) = if let Some(i) = c.find(['[', '(']) {
+        let unit = c[i + 1..].trim_end_matches([']', ')']).trim().to_string();
+        (c[..i].trim().to_string(), Some(unit))
+    } else {
+        match c.split_once('_') {
+            Some((n, u)) => (n.to_string(), Some(u.to_string())),
+            None => (c.clone(), None),
+        }
+    };
+    let role = match name.as_str() {
+        "time" | "t" => Role::Time,
+        "speed" | "v" | "velocity" => Role::Speed,
+        "grade" => Role::Grade,
+        "x" => Role::X,
+        "y" => Role::Y,
+        _ => return Ok(None),
+    };
+    let unit = unit.as_deref().map(|u| u.replace(' ', ""));
+    let factor = match (role, unit.as_deref()) {
+        (Role::Time, None | Some("s" | "sec" | "secs" | "seconds")) => 1.0,
+        (Role::Time, Some("min")) => 60.0,
+        (Role::Time, Some("h")) => 3600.0,
+        (Role::Speed, Some("mps" | "m/s" | "ms" | "meters_per_second")) => 1.0,
+        (Role::Speed, Some("kmh" | "km/h" | "kph" | "kmph")) => 1.0 / 3.6,
+        (Role::Speed, Some("mph" | "mi/h")) => 0.447_04,
+        (Role::Speed, None) => {
+            return Err(
+                "names no unit: write `speed_mps`, `speed_kmh`, `speed_mph` or `speed [km/h]`"
+                    .into(),
+            );
+        }
+        (Role::Grade, None | Some("frac" | "fraction" | "-")) => 1.0,
+        (Role::Grade, Some("%" | "pct" | "percent")) => 0.01,
+        (Role::X | Role::Y, None | Some("m")) => 1.0,
+        (Role::X | Role::Y, Some("km")) => 1000.0,
+        (_, Some(u)) => {
+            let known = match role {
+                Role::Time => "s, min, h",
+                Role::Speed => "m/s, km/h, mph",
+                Role::Grade => "fraction, %",
+                Role::X | Role::Y => "m, km",
+            };
+            return Err(format!("unknown unit `{u}` (known: {known})"));
+        }
+    };
+    Ok(Some((role, factor)))
+}
+
+/// Parse a trace's text. Errors carry line and column; the caller adds the file name.
+pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let Some((h_idx, header)) = lines.next() else {
+        return Err(err(
+            None,
+            None,
+            "empty file: expected a header such as `time_s,speed_mps` and rows",
+        ));
+    };
+    let cells: Vec<&str> = header.split(',').collect();
+    let mut roles = Vec::with_capacity(cells.len());
+    let mut any_recognised = false;
+    for cell in &cells {
+        let r = column(cell).map_err(|m| err(Some(h_idx + 1), Some(cell.trim()), m))?;
+        any_recognised |= r.is_some();
+        roles.push(r);
+    }
+    if !any_recognised || cells.len() < 2 {
+        return parse_epa(name, text);
+    }
+    let find = |role: Role| roles.iter().position(|r| r.map(|r| r.0) == Some(role));
+    let it = find(Role::Time).ok_or_else(|| {
+        err(
+            Some(h_idx + 1),
+            None,
+            "missing column: no time column (e.g. `time_s`)",
+        )
+    })?;
+    let iv = find(Role::Speed).ok_or_else(|| {
+        err(
+            Some(h_idx + 1),
+            None,
+            "missing column: no speed column (e.g. `speed_mps`)",
+        )
+    })?;
+    let ig = find(Role::Grade);
+    let (ix, iy) = (find(Role::X), find(Role::Y));
+    if ix.is_some() != iy.is_some() {
+        return Err(err(
+            Some(h_idx + 1),
+            None,
+            "missing column: give both `x_m` and `y_m` or neither",
+        ));
+    }
+    let factor = |i: usize| roles[i].map(|r| r.1).unwrap_or(1.0);
+    let (ft, fv) = (factor(it), factor(iv));
+    let mut t = Vec::new();
+    let mut v = Vec::new();
+    let mut g = Vec::new();
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    let names: Vec<String> = cells
+        .iter()
+        .map(|c| c.trim().trim_matches('"').to_string())
+        .collect();
+    for (idx, line) in lines {
+        let ln = idx + 1;
+        if t.len() >= MAX_ROWS {
+            return Err(err(
+                Some(ln),
+                None,
+                format!("too many rows: a cycle may have at most {MAX_ROWS}"),
+            ));
+        }
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields.len() < cells.len() {
+            return Err(err(
+                Some(ln),
+                names.get(fields.len()).map(String::as_str),
+                format!(
+                    "missing field: expected {} fields, found {}",
+                    cells.len(),
+                    fields.len()
+                ),
+            ));
+        }
+        let num = |i: usize| -> Result<f64, CycleError> {
+            let s = fields[i].trim().trim_matches('"');
+            let x: f64 = s
+                .parse()
+                .map_err(|_| err(Some(ln), Some(&names[i]), format!("`{s}` is not a number")))?;
+            if !x.is_finite() {
+                return Err(err(
+                    Some(ln),
+                    Some(&names[i]),
+                    format!("`{s}` is not a finite number"),
+                ));
+            }
+            Ok(x)
+        };
+        let ti = num(it)? * ft;
+        let vi = num(iv)? * fv;
+        push_row(&mut t, &mut v, ti, vi, ln, &names[it], &names[iv])?;
+        if let Some(i) = ig {
+            g.push(num(i)? * factor(i));
+        }
+        if let (Some(a), Some(b)) = (ix, iy) {
+            xs.push(num(a)? * factor(a));
+            ys.push(num(b)? * factor(b));
+        }
+    }
+    finish(name, t, v, g, ix.map(|_| (xs, ys)))
+}
+
+fn push_row(
+    t: &mut Vec<f64>,
+    v: &mut Vec<f64>,
+    ti: f64,
+    vi: f64,
+    ln: usize,
+    tn: &str,
+    vn: &str,
+) -> Result<(), CycleError> {
+    if ti < 0.0 {
+        return Err(err(Some(ln), Some(tn), format!("negative time {ti}")));
+    }
+    if vi < 0.0 {
+        return Err(err(Some(ln), Some(vn), format!("negative speed {vi}")));
+    }
+    if let Some(&last) = t.last() {
+        if ti == last {
+            return Err(err(
+                Some(ln),
+                Some(tn),
+                format!("duplicate time {ti} s (the previous row has it too)"),
+            ));
+        }
+        if ti < last {
+            return Err(err(
+                Some(ln),
+                Some(tn),
+                format!("time goes backwards: {ti} s after {last} s"),
+            ));
+        }
+    }
+    t.push(ti);
+    v.push(vi);
+    Ok(())
+}
+
+fn finish(
+    name: &str,
+    mut t: Vec<f64>,
+    v: Vec<f64>,
+    g: Vec<f64>,
+    xy: Option<(Vec<f64>, Vec<f64>)>,
+) -> Result<Cycle, CycleError> {
+    if t.len() < 2 {
+        return Err(err(
+            None,
+            None,
+            format!("needs at least two rows of data, found {}", t.len()),
+        ));
+    }
+    // A trace that starts later than 0 is shifted to start at 0.
+    let t0 = t[0];
+    if t0 != 0.0 {
+        for x in &mut t {
+            *x -= t0;
+        }
+    }
+    let mut c = Cycle::new(name, t, v);
+    c.grade = g;
+    c.xy_m = xy;
+    Ok(c)
+}
+
+/// The EPA's schedule text: two header lines, then `seconds<TAB>mph` rows.
+fn parse_epa(name: &str, text: &str) -> Result<Cycle, CycleError> {
+    let mut t = Vec::new();
+    let mut v = Vec::new();
+    let mut seen = 0;
+    for (idx, line) in text.lines().enumerate() {
+        let ln = idx + 1;
+        if line.trim().is_empty() {
+            continue;
+        }
+        seen += 1;
+        if seen <= 2 {
+            continue;
+        }
+        if t.len() >= MAX_ROWS {
+            return Err(err(
+                Some(ln),
+                None,
+                format!("too many rows: a cycle may have at most {MAX_ROWS}"),
+            ));
+        }
+        let mut f = line
+            .split(['\t', ' ', ','])
+            .filter(|s| !s.trim().is_empty());
+        let (Some(a), Some(b)) = (f.next(), f.next()) else {
+            return Err(err(
+                Some(ln),
+                None,
+                "missing field: expected seconds and mph",
+            ));
+        };
+        let parse = |s: &str, field: &str| -> Result<f64, CycleError> {
+            let x: f64 = s.trim().parse().map_err(|_| {
+                if seen == 3 && t.is_empty() {
+                    err(
+                        Some(1),
+                        None,
+                        "no recognised header: expected CSV columns such as `time_s,speed_mps` \
+                         (units in the names) or the EPA's two-line header then seconds and mph",
+                    )
+                } else {
+                    err(
+                        Some(ln),
+                        Some(field),
+                        format!("`{}` is not a number", s.trim()),
+                    )
+                }
+            })?;
+            if !x.is_finite() {
+                return Err(err(
+                    Some(ln),
+                    Some(field),
+                    format!("`{}` is not a finite number", s.trim()),
+                ));
+            }
+            Ok(x)
+        };
+        let ti = parse(a, "seconds")?;
+        let vi = parse(b, "mph")? * 0.447_04;
+        push_row(&mut t, &mut v, ti, vi, ln, "seconds", "mph")?;
+    }
+    if t.is_empty() {
+        return Err(err(
+            Some(1),
+            None,
+            "no recognised header: expected CSV columns such as `time_s,speed_mps` (units in the names) \
+             or the EPA's two-line header then seconds and mph",
+        ));
+    }
+    finish(name, t, v, Vec::new(), None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn e(text: &str) -> String {
+        parse("x", text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn unit_headers() {
+        let a = parse("a", "time_s,speed_mps\n0,0\n1,10\n").unwrap();
+        let b = parse("b", "Time [s],Speed [km/h]\n0,0\n1,36\n").unwrap();
+        let c = parse("c", "time (s), speed (mph)\n0,0\n1,22.369362920544\n").unwrap();
+        let d = parse("d", "time_s,speed_kmh,grade\n0,0,0\n1,36,0.02\n").unwrap();
+        for k in [&a, &b, &c, &d] {
+            assert!((k.speed_mps[1] - 10.0).abs() < 1e-9, "{}", k.name);
+        }
+        assert_eq!(d.grade, vec![0.0, 0.02]);
+        let xy = parse("xy", "time_s,speed_mps,x_m,y_m\n0,0,0,0\n1,1,1,0\n").unwrap();
+        assert_eq!(xy.xy_m.unwrap().0, vec![0.0, 1.0]);
+    }
+
+    #[test]
+    fn fastsim_formats() {
+        let v3 = parse(
+            "v3",
+            "time_seconds,speed_meters_per_second,grade\n0,0,0\n1,2,0\n",
+        )
+        .unwrap();
+        assert_eq!(v3.speed_mps, vec![0.0, 2.0]);
+        let v2 = parse(
+            "v2",
+            "cycSecs,cycMps,cycGrade,cycRoadType\n0,0,0,0\n1,3,0,0\n",
+        )
+        .unwrap();
+        assert_eq!(v2.speed_mps, vec![0.0, 3.0]);
+    }
+
+    #[test]
+    fn epa_text() {
+        let t = "EPA SC03 Driving Schedule\nTest Time, secs\tTarget Speed, mph\n0\t0.0\n1\t0.0\n2\t10.0\n";
+        let c = parse("sc03", t).unwrap();
+        assert_eq!(c.time_s, vec![0.0, 1.0, 2.0]);
+        assert!((c.speed_mps[2] - 4.4704).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bom_and_crlf_are_read() {
+        let c = parse("b", "\u{feff}time_s,speed_mps\r\n0,0\r\n1,5\r\n").unwrap();
+        assert_eq!(c.speed_mps, vec![0.0, 5.0]);
+    }
+
+    #[test]
+    fn bad_input_names_line_and_field() {
+        assert!(e("").contains("empty file"));
+        assert!(e("\n\n").contains("empty file"));
+        let m = e("time_s,speed_mps\n0,0\n1,5\n1,6\n");
+        assert!(
+            m.contains("line 4") && m.contains("time_s") && m.contains("duplicate"),
+            "{m}"
+        );
+        let m = e("time_s,speed_mps\n0,0\n2,5\n1,6\n");
+        assert!(m.contains("line 4") && m.contains("backwards"), "{m}");
+        let m = e("time_s,speed_mps\n0,0\n1,-5\n");
+        assert!(
+            m.contains("line 3") && m.contains("speed_mps") && m.contains("negative"),
+            "{m}"
+        );
+        let m = e("time_s,speed_mps\n0,0\n1,NaN\n");
+        assert!(m.contains("line 3") && m.contains("finite"), "{m}");
+        let m = e("time_s,speed_mps\n0,0\n1,abc\n");
+        assert!(
+            m.contains("line 3") && m.contains("`abc` is not a number"),
+            "{m}"
+        );
+        let m = e("time_s,speed_mps\n0,0\n1\n");
+        assert!(m.contains("line 3") && m.contains("missing field"), "{m}");
+        let m = e("time_s,grade\n0,0\n1,0\n");
+        assert!(m.contains("line 1") && m.contains("no speed column"), "{m}");
+        let m = e("time_s,speed [furlong/fortnight]\n0,0\n");
+        assert!(
+            m.contains("line 1") && m.contains("unknown unit `furlong/fortnight`"),
+            "{m}"
+        );
+        let m = e("time_s,speed\n0,0\n");
+        assert!(m.contains("names no unit"), "{m}");
+        let m = e("hello,world\nfoo,bar\nbaz,qux\n");
+        assert!(
+            m.contains("line 1") && m.contains("no recognised header"),
+            "{m}"
+        );
+        let m = e("time_s,speed_mps\n0,0\n");
+        assert!(m.contains("at least two rows"), "{m}");
+    }
+
+    #[test]
+    fn more_rows_than_the_limit_are_refused() {
+        let mut s = String::from("time_s,speed_mps\n");
+        s.reserve(MAX_ROWS * 12 + 64);
+        for i in 0..=MAX_ROWS {
+            s.push_str(itoa::Buffer::new().format(i));
+            s.push_str(",1\n");
+        }
+        let m = e(&s);
+        assert!(
+            m.contains(&format!("line {}", MAX_ROWS + 2)) && m.contains("too many rows"),
+            "{m}"
+        );
+    }
+}

@@ -1,0 +1,123 @@
+//! Where the vehicle is: a pose for every instant, from the cycle's own geometry (a lap track,
+//! or x/y columns) or, for a bare speed trace, a configured route (a straight road, or laps
+//! of a track).
+
+use super::track::{Track, TrackDef};
+use super::{Cycle, CycleSample, LAP_TOML};
+use crate::config::{RouteKind, RouteParams};
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Route {
+    Straight {
+        yaw_rad: f64,
+    },
+    Track(Track),
+    /// Positions per cycle sample with the yaw of each segment (held through stops).
+    Xy {
+        x: Vec<f64>,
+        y: Vec<f64>,
+        yaw: Vec<f64>,
+    },
+}
+
+/// Pose and lateral acceleration at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pose {
+    pub x_m: f64,
+    pub y_m: f64,
+    /// Radians counter-clockwise from east.
+    pub yaw_rad: f64,
+    /// Positive toward the left, m/s².
+    pub a_lat_mps2: f64,
+}
+
+impl Route {
+    /// The route a cycle is driven on.
+    pub fn for_cycle(c: &Cycle, p: &RouteParams) -> Result<Route, String> {
+        if let Some(t) = &c.track {
+            return Ok(Route::Track(t.clone()));
+        }
+        if let Some((x, y)) = &c.xy_m {
+            let mut yaw = Vec::with_capacity(x.len());
+            let mut last = p.heading_deg.to_radians();
+            for i in 0..x.len() {
+                let j = (i + 1).min(x.len() - 1);
+                let i0 = if j == i { i.saturating_sub(1) } else { i };
+                let (dx, dy) = (x[j] - x[i0], y[j] - y[i0]);
+                if dx.hypot(dy) > 1e-6 {
+                    last = dy.atan2(dx);
+                }
+                yaw.push(last);
+            }
+            return Ok(Route::Xy {
+                x: x.clone(),
+                y: y.clone(),
+                yaw,
+            });
+        }
+        match p.kind {
+            RouteKind::Straight => Ok(Route::Straight {
+                yaw_rad: p.heading_deg.to_radians(),
+            }),
+            RouteKind::Track => {
+                let def = if p.track == "lap" {
+                    TrackDef::parse("cycles/lap.toml", LAP_TOML)?
+                } else {
+                    let text = std::fs::read_to_string(&p.track)
+                        .map_err(|e| format!("route.track = {}: {e}", p.track))?;
+                    TrackDef::parse(&p.track, &text)?
+                };
+                Ok(Route::Track(
+                    def.build()
+                        .map_err(|e| format!("route.track = {}: {e}", p.track))?,
+                ))
+            }
+        }
+    }
+
+    /// Pose at a cycle sample; `hint` carries the track segment between calls.
+    pub fn pose(&self, cycle: &Cycle, s: &CycleSample, t_s: f64, hint: &mut usize) -> Pose {
+        match self {
+            Route::Straight { yaw_rad } => {
+                let (sy, cy) = yaw_rad.sin_cos();
+                Pose {
+                    x_m: s.distance_m * cy,
+                    y_m: s.distance_m * sy,
+                    yaw_rad: *yaw_rad,
+                    a_lat_mps2: 0.0,
+                }
+            }
+            Route::Track(t) => {
+                let (p, h) = t.at(s.distance_m, *hint);
+                *hint = h;
+                Pose {
+                    x_m: p.x_m,
+                    y_m: p.y_m,
+                    yaw_rad: p.yaw_rad,
+                    a_lat_mps2: s.speed_mps * s.speed_mps * p.curvature_1_m,
+                }
+            }
+            Route::Xy { x, y, yaw } => {
+                let i = s.index;
+                let n = x.len();
+                let j = (i + 1).min(n - 1);
+                let (t0, t1) = (cycle.time_s[i], cycle.time_s[j]);
+                let f = if t1 > t0 {
+                    ((t_s - t0) / (t1 - t0)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let dyaw = (yaw[j] - yaw[i] + std::f64::consts::PI)
+                    .rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+                let rate = if t1 > t0 { dyaw / (t1 - t0) } else { 0.0 };
+                Pose {
+                    x_m: x[i] + f * (x[j] - x[i]),
+                    y_m: y[i] + f * (y[j] - y[i]),
+                    yaw_rad: yaw[i] + f * dyaw,
+                    a_lat_mps2: s.speed_mps * rate,
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,372 @@
+//! The engine: one owner of the model state, the cycle and the route, with the fixed-step
+//! `advance`. Every consumer (play, the TUI, the Rerun sink, reports) goes through it.
+
+use crate::config::Config;
+use crate::cycle::route::{Pose, Route};
+use crate::cycle::{Cycle, CycleSample};
+use crate::physics::control::ControlMode;
+use crate::physics::economy;
+use crate::physics::model::{Kinematics, Model, StepOut};
+use crate::physics::psychro;
+use crate::physics::vehicle::Powertrain;
+use crate::settings::Setting;
+use serde::Serialize;
+
+/// Everything a consumer shows or writes at one instant (the start of the last step).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Signals {
+    pub time_s: f64,
+    pub speed_mps: f64,
+    pub accel_mps2: f64,
+    pub distance_m: f64,
+    pub pose: Pose,
+    pub rpm: f64,
+    /// 1-based gear.
+    pub gear: usize,
+    pub t_cabin_c: f64,
+    pub rh_cabin: f64,
+    pub w_cabin_kg_kg: f64,
+    pub co2_ppm: f64,
+    pub t_vent_c: f64,
+    pub rh_vent: f64,
+    pub t_evap_out_c: f64,
+    pub setpoint_c: f64,
+    pub out: StepOut,
+}
+
+/// Running totals over the run, J and kg unless named otherwise.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Totals {
+    pub loads_j: [f64; 10],
+    pub evap_j: f64,
+    pub compressor_j: f64,
+    pub blower_j: f64,
+    pub heater_j: f64,
+    pub heater_elec_j: f64,
+    pub condensate_kg: f64,
+    pub fuel_hvac_kg: f64,
+    pub hvac_battery_j: f64,
+    pub drive_battery_j: f64,
+    pub wheel_pos_j: f64,
+    pub residual_energy_j: f64,
+    pub residual_energy_max_j: f64,
+    pub residual_water_kg: f64,
+    pub residual_water_max_kg: f64,
+    pub residual_co2_kg: f64,
+    pub residual_co2_max_kg: f64,
+    pub throughput_j: f64,
+    pub t_cabin_max_c: f64,
+    pub t_cabin_sum_c_s: f64,
+    pub time_to_comfort_s: Option<f64>,
+}
+
+/// Load names in the order of `Totals::loads_j`.
+pub const LOAD_NAMES: [&str; 10] = [
+    "q_met", "q_dir", "q_dif", "q_ref", "q_amb", "q_exh", "q_eng", "q_ven", "q_hvac", "q_tot",
+];
+
+pub struct Engine {
+    pub model: Model,
+    pub cycle: Cycle,
+    route: Route,
+    dt_s: f64,
+    steps: u64,
+    /// End of the run, s (the cycle's duration).
+    end_s: f64,
+    cycle_hint: usize,
+    track_hint: usize,
+    last_sample: CycleSample,
+    last_pose: Pose,
+    last_t_s: f64,
+    pub totals: Totals,
+    initial_energy_j: f64,
+}
+
+impl Engine {
+    pub fn new(cfg: Config, cycle: Cycle) -> Result<Engine, String> {
+        cfg.validate()?;
+        let route = Route::for_cycle(&cycle, &cfg.route)?;
+        let dt_s = cfg.sim.dt_s;
+        let model = Model::new(cfg);
+        let end_s = cycle.duration_s();
+        let mut e = Engine {
+            initial_energy_j: model.stored_energy_j(),
+            model,
+            cycle,
+            route,
+            dt_s,
+            steps: 0,
+            end_s,
+            cycle_hint: 0,
+            track_hint: 0,
+            last_sample: CycleSample::default(),
+            last_pose: Pose::default(),
+            last_t_s: 0.0,
+            totals: Totals {
+                t_cabin_max_c: f64::NEG_INFINITY,
+                ..Default::default()
+            },
+        };
+        e.peek();
+        Ok(e)
+    }
+
+    /// Simulated time of the state, s.
+    pub fn time_s(&self) -> f64 {
+        (self.steps as f64 * self.dt_s).min(self.end_s)
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    pub fn end_s(&self) -> f64 {
+        self.end_s
+    }
+
+    pub fn finished(&self) -> bool {
+        self.time_s() >= self.end_s
+    }
+
+    fn kinematics(&mut self, t_s: f64) -> Kinematics {
+        let s = self.cycle.sample(t_s, self.cycle_hint);
+        self.cycle_hint = s.index;
+        let pose = self.route.pose(&self.cycle, &s, t_s, &mut self.track_hint);
+        self.last_sample = s;
+        self.last_pose = pose;
+        self.last_t_s = t_s;
+        Kinematics {
+            t_s,
+            speed_mps: s.speed_mps,
+            accel_mps2: s.accel_mps2,
+            a_lat_mps2: pose.a_lat_mps2,
+            grade: s.grade,
+            yaw_rad: pose.yaw_rad,
+        }
+    }
+
+    /// Evaluate the fluxes at the current state without advancing (fills `signals()` before
+    /// the first step and after the last).
+    pub fn peek(&mut self) {
+        let t = self.time_s();
+        let k = self.kinematics(t);
+        let mut probe = self.model.clone();
+        probe.step(self.dt_s, &k);
+        self.model.out = probe.out;
+        self.model.out.stored_energy_j = self.model.stored_energy_j();
+    }
+
+    /// One fixed step (shortened to land exactly on the cycle's end). No-op when finished.
+    pub fn advance(&mut self) {
+        if self.finished() {
+            return;
+        }
+        let t = self.steps as f64 * self.dt_s;
+        let dt = self.dt_s.min(self.end_s - t);
+        let k = self.kinematics(t);
+        let o = *self.model.step(dt, &k);
+        self.steps += 1;
+        self.accumulate(&o, dt, t);
+        if self.finished() {
+            self.peek();
+        }
+    }
+
+    fn accumulate(&mut self, o: &StepOut, dt: f64, t: f64) {
+        let tot = &mut self.totals;
+        let loads = [
+            o.q_met_w, o.q_dir_w, o.q_dif_w, o.q_ref_w, o.q_amb_w, o.q_exh_w, o.q_eng_w, o.q_ven_w,
+            o.q_hvac_w, o.q_tot_w,
+        ];
+        for (acc, q) in tot.loads_j.iter_mut().zip(loads) {
+            *acc += q * dt;
+        }
+        tot.evap_j += o.q_evap_w * dt;
+        tot.compressor_j += o.p_compressor_w * dt;
+        tot.blower_j += o.p_blower_w * dt;
+        tot.heater_j += o.q_heater_w * dt;
+        tot.heater_elec_j += o.p_heater_w * dt;
+        tot.condensate_kg += o.condensate_kg_s * dt;
+        tot.fuel_hvac_kg += o.fuel_hvac_kg_s * dt;
+        tot.hvac_battery_j += o.p_hvac_battery_w * dt;
+        tot.drive_battery_j += o.p_drive_battery_w * dt;
+        tot.wheel_pos_j += o.p_wheel_w.max(0.0) * dt;
+        tot.residual_energy_j += o.residual_energy_j;
+        tot.residual_energy_max_j = tot.residual_energy_max_j.max(o.residual_energy_j.abs());
+        tot.residual_water_kg += o.residual_water_kg;
+        tot.residual_water_max_kg = tot.residual_water_max_kg.max(o.residual_water_kg.abs());
+        tot.residual_co2_kg += o.residual_co2_kg;
+        tot.residual_co2_max_kg = tot.residual_co2_max_kg.max(o.residual_co2_kg.abs());
+        tot.throughput_j += o.throughput_energy_j;
+        tot.t_cabin_max_c = tot.t_cabin_max_c.max(o.t_cabin_c);
+        tot.t_cabin_sum_c_s += o.t_cabin_c * dt;
+        if tot.time_to_comfort_s.is_none()
+            && (o.t_cabin_c - self.model.cfg.control.setpoint_c).abs() <= 1.0
+        {
+            tot.time_to_comfort_s = Some(t);
+        }
+    }
+
+    /// Apply a live setting between steps.
+    pub fn apply(&mut self, s: &Setting) -> Result<(), String> {
+        s.apply(&mut self.model.cfg)?;
+        self.model.refresh();
+        Ok(())
+    }
+
+    /// The signals of the instant the last step started from (or the current one before the
+    /// first step and after the last).
+    pub fn signals(&self) -> Signals {
+        let o = self.model.out;
+        let p = self.model.p_pa();
+        let s = &self.last_sample;
+        Signals {
+            time_s: self.last_t_s,
+            speed_mps: s.speed_mps,
+            accel_mps2: s.accel_mps2,
+            distance_m: s.distance_m,
+            pose: self.last_pose,
+            rpm: o.rpm,
+            gear: o.gear + 1,
+            t_cabin_c: o.t_cabin_c,
+            rh_cabin: psychro::rh_from_w(o.t_cabin_c, o.w_cabin, p),
+            w_cabin_kg_kg: o.w_cabin,
+            co2_ppm: psychro::co2_ppm_from_ratio(o.c_co2),
+            t_vent_c: o.vent.t_c,
+            rh_vent: psychro::rh_from_w(o.vent.t_c, o.vent.w, p),
+            t_evap_out_c: o.evap_out.t_c,
+            setpoint_c: self.model.cfg.control.setpoint_c,
+            out: o,
+        }
+    }
+
+    /// The run's summary so far.
+    pub fn summary(&self, wall_s: f64) -> Summary {
+        let cfg = &self.model.cfg;
+        let t = &self.totals;
+        let dur = self.time_s();
+        let dist = self.last_sample.distance_m.max(0.0);
+        let kj = |j: f64| j / 1e3;
+        let ice = cfg.vehicle.powertrain == Powertrain::Ice;
+        let fuel_l = t.fuel_hvac_kg / cfg.engine.fuel_density_kg_l;
+        let stored_change = self.model.stored_energy_j() - self.initial_energy_j;
+        let sig = self.signals();
+        Summary {
+            cycle: self.cycle.name.clone(),
+            powertrain: if ice { "ice" } else { "ev" }.into(),
+            control_mode: cfg.control.mode.name().into(),
+            convection_model: cfg.convection.model.name().into(),
+            duration_s: dur,
+            distance_m: dist,
+            steps: self.steps,
+            dt_s: self.dt_s,
+            wall_s,
+            t_amb_c: cfg.ambient.t_c,
+            t_cabin_final_c: self.model.t_cabin_c(),
+            rh_cabin_final: sig.rh_cabin,
+            co2_final_ppm: self.model.co2_ppm(),
+            t_cabin_max_c: t.t_cabin_max_c,
+            t_cabin_mean_c: if dur > 0.0 {
+                t.t_cabin_sum_c_s / dur
+            } else {
+                self.model.t_cabin_c()
+            },
+            time_to_comfort_s: t.time_to_comfort_s,
+            q_met_kj: kj(t.loads_j[0]),
+            q_dir_kj: kj(t.loads_j[1]),
+            q_dif_kj: kj(t.loads_j[2]),
+            q_ref_kj: kj(t.loads_j[3]),
+            q_amb_kj: kj(t.loads_j[4]),
+            q_exh_kj: kj(t.loads_j[5]),
+            q_eng_kj: kj(t.loads_j[6]),
+            q_ven_kj: kj(t.loads_j[7]),
+            q_hvac_kj: kj(t.loads_j[8]),
+            q_tot_kj: kj(t.loads_j[9]),
+            e_evap_kj: kj(t.evap_j),
+            e_compressor_kj: kj(t.compressor_j),
+            e_blower_kj: kj(t.blower_j),
+            e_heater_kj: kj(t.heater_j),
+            e_heater_elec_kj: kj(t.heater_elec_j),
+            condensate_g: t.condensate_kg * 1e3,
+            fuel_hvac_g: ice.then_some(t.fuel_hvac_kg * 1e3),
+            fuel_hvac_l: ice.then_some(fuel_l),
+            fuel_hvac_l_per_100km: ice.then(|| economy::l_per_100km(fuel_l, dist)),
+            ev_hvac_kwh: (!ice).then_some(t.hvac_battery_j / 3.6e6),
+            ev_drive_kwh: (!ice).then_some(t.drive_battery_j / 3.6e6),
+            ev_range_penalty_pct: (!ice)
+                .then(|| economy::range_penalty_pct(t.drive_battery_j, t.hvac_battery_j)),
+            residual_energy_j: t.residual_energy_j,
+            residual_energy_max_step_j: t.residual_energy_max_j,
+            residual_energy_rel: t.residual_energy_j.abs() / t.throughput_j.max(1.0),
+            residual_water_g: t.residual_water_kg * 1e3,
+            residual_water_max_step_g: t.residual_water_max_kg * 1e3,
+            residual_co2_g: t.residual_co2_kg * 1e3,
+            residual_co2_max_step_g: t.residual_co2_max_kg * 1e3,
+            stored_energy_change_kj: kj(stored_change),
+            ideal_mode: cfg.control.mode == ControlMode::Ideal,
+        }
+    }
+}
+
+/// The summary of a run (`play --summary`), flat so sweeps can tabulate it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    pub cycle: String,
+    pub powertrain: String,
+    pub control_mode: String,
+    pub convection_model: String,
+    pub duration_s: f64,
+    pub distance_m: f64,
+    pub steps: u64,
+    pub dt_s: f64,
+    pub wall_s: f64,
+    pub t_amb_c: f64,
+    pub t_cabin_final_c: f64,
+    pub rh_cabin_final: f64,
+    pub co2_final_ppm: f64,
+    pub t_cabin_max_c: f64,
+    pub t_cabin_mean_c: f64,
+    /// First time within 1 K of the set-point, s.
+    pub time_to_comfort_s: Option<f64>,
+    pub q_met_kj: f64,
+    pub q_dir_kj: f64,
+    pub q_dif_kj: f64,
+    pub q_ref_kj: f64,
+    pub q_amb_kj: f64,
+    pub q_exh_kj: f64,
+    pub q_eng_kj: f64,
+    pub q_ven_kj: f64,
+    pub q_hvac_kj: f64,
+    pub q_tot_kj: f64,
+    pub e_evap_kj: f64,
+    pub e_compressor_kj: f64,
+    pub e_blower_kj: f64,
+    pub e_heater_kj: f64,
+    pub e_heater_elec_kj: f64,
+    pub condensate_g: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fuel_hvac_g: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fuel_hvac_l: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fuel_hvac_l_per_100km: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ev_hvac_kwh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ev_drive_kwh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ev_range_penalty_pct: Option<f64>,
+    pub residual_energy_j: f64,
+    pub residual_energy_max_step_j: f64,
+    pub residual_energy_rel: f64,
+    pub residual_water_g: f64,
+    pub residual_water_max_step_g: f64,
+    pub residual_co2_g: f64,
+    pub residual_co2_max_step_g: f64,
+    pub stored_energy_change_kj: f64,
+    pub ideal_mode: bool,
+}

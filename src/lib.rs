@@ -1,0 +1,13 @@
+//! cabin: a vehicle cabin heat-balance and moist-air HVAC workbench.
+//!
+//! Data flows one way: cycle + config → [`engine::Engine`] → [`engine::Signals`] → consumers
+//! (CSV, summary, and later the TUI and Rerun). The model in [`physics`] is pure.
+
+pub mod config;
+pub mod cycle;
+pub mod engine;
+pub mod output;
+pub mod physics;
+pub mod play;
+pub mod script;
+pub mod settings;

@@ -1,0 +1,160 @@
+//! The `cabin` command line.
+
+use cabin::play::{self, PlayOptions};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Parser)]
+#[command(
+    name = "cabin",
+    version,
+    about = "Cabin heat-balance and moist-air HVAC workbench"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Option<Cmd>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a drive cycle headless: CSV trace, JSON summary, table on stdout.
+    Play {
+        /// Cycle name (`cabin cycles` lists them) or a path to a CSV/EPA text/track file.
+        #[arg(long, default_value = "lap")]
+        cycle: String,
+        /// Config file(s) overriding the defaults; later ones win.
+        #[arg(long)]
+        config: Vec<PathBuf>,
+        /// Override one key, e.g. `--set ambient.t_c=35`; repeatable; applied after files.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// TOML timeline of settings changes at simulated times.
+        #[arg(long)]
+        script: Option<PathBuf>,
+        /// Write the trace as CSV (streamed).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the summary as JSON.
+        #[arg(long)]
+        summary: Option<PathBuf>,
+        /// CSV rows per simulated second.
+        #[arg(long, default_value_t = 1.0)]
+        rate: f64,
+        /// Drive the cycle this many times back to back.
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
+        /// Pace the run: simulated seconds per wall second (1 = real time).
+        #[arg(long)]
+        pace: Option<f64>,
+        /// No progress bar and no table.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// List the available drive cycles with their statistics.
+    Cycles {
+        /// Print a JSON array instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<ExitCode, String> {
+    let cycles_dir = PathBuf::from("cycles");
+    match cli.cmd {
+        None => {
+            eprintln!(
+                "cabin: the interactive workbench is not built yet; run a cycle headless with"
+            );
+            eprintln!("  cabin play --cycle lap");
+            eprintln!("(`cabin --help` lists the commands)");
+            Ok(ExitCode::from(2))
+        }
+        Some(Cmd::Cycles { json }) => {
+            let list = cabin::cycle::list(&cycles_dir);
+            if json {
+                let ok: Vec<_> = list.iter().filter_map(|r| r.as_ref().ok()).collect();
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&ok).map_err(|e| e.to_string())?
+                );
+            } else {
+                println!(
+                    "{:<22} {:>9} {:>10} {:>10} {:>10} {:>6}  source",
+                    "cycle", "duration", "distance", "max", "mean", "idle"
+                );
+                for s in list.iter().filter_map(|r| r.as_ref().ok()) {
+                    println!(
+                        "{:<22} {:>7.0} s {:>7.2} km {:>5.1} km/h {:>5.1} km/h {:>5.1}%  {}",
+                        s.name,
+                        s.duration_s,
+                        s.distance_m / 1e3,
+                        s.max_speed_mps * 3.6,
+                        s.mean_speed_mps * 3.6,
+                        s.idle_share * 100.0,
+                        s.source
+                    );
+                }
+            }
+            for e in list.iter().filter_map(|r| r.as_ref().err()) {
+                eprintln!("warning: {e}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Cmd::Play {
+            cycle,
+            config,
+            sets,
+            script,
+            out,
+            summary,
+            rate,
+            repeat,
+            pace,
+            quiet,
+        }) => {
+            let stop = Arc::new(AtomicBool::new(false));
+            let flag = stop.clone();
+            // Ctrl-C ends the run cleanly: the CSV so far is flushed and the summary written.
+            let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+            let opts = PlayOptions {
+                cycle,
+                configs: config,
+                sets,
+                script,
+                out,
+                summary,
+                rate_hz: rate,
+                repeat,
+                pace,
+                progress: !quiet,
+                cycles_dir,
+            };
+            let r = play::run(&opts, &stop)?;
+            if !quiet {
+                print!("{}", cabin::output::summary::table(&r.summary));
+            }
+            if r.interrupted {
+                eprintln!(
+                    "interrupted at {:.1} s; outputs cover the part that ran",
+                    r.summary.duration_s
+                );
+                return Ok(ExitCode::from(130));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

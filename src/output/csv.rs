@@ -1,0 +1,144 @@
+//! The CSV trace: one row per output interval, streamed through a buffer.
+
+use super::fmt::push_fixed;
+use crate::engine::Signals;
+use std::io::Write;
+
+/// Column names and decimals, in order. The first 31 are the documented minimum set.
+pub const COLUMNS: [(&str, usize); 46] = [
+    ("time_s", 2),
+    ("speed_mps", 3),
+    ("distance_m", 2),
+    ("x_m", 2),
+    ("y_m", 2),
+    ("heading_deg", 2),
+    ("rpm", 1),
+    ("t_amb_c", 3),
+    ("t_cabin_c", 4),
+    ("rh_cabin", 5),
+    ("w_cabin_kg_kg", 7),
+    ("co2_ppm", 2),
+    ("t_vent_c", 4),
+    ("rh_vent", 5),
+    ("h_out_w_m2k", 3),
+    ("fan_kg_s", 5),
+    ("q_met_w", 2),
+    ("q_dir_w", 2),
+    ("q_dif_w", 2),
+    ("q_ref_w", 2),
+    ("q_amb_w", 2),
+    ("q_exh_w", 2),
+    ("q_eng_w", 2),
+    ("q_ven_w", 2),
+    ("q_hvac_w", 2),
+    ("q_tot_w", 2),
+    ("q_evap_w", 2),
+    ("condensate_g_s", 5),
+    ("p_compressor_w", 2),
+    ("p_blower_w", 2),
+    ("p_heater_w", 2),
+    ("q_heater_w", 2),
+    ("accel_mps2", 4),
+    ("gear", 0),
+    ("pitch_deg", 4),
+    ("roll_deg", 4),
+    ("setpoint_c", 2),
+    ("t_evap_out_c", 4),
+    ("t_mass_c", 4),
+    ("t_roof_c", 4),
+    ("t_windshield_c", 4),
+    ("t_coolant_c", 3),
+    ("recirc_frac", 4),
+    ("blend", 4),
+    ("ac", 0),
+    ("fuel_hvac_mg_s", 4),
+];
+
+fn values(s: &Signals) -> [f64; COLUMNS.len()] {
+    let o = &s.out;
+    [
+        s.time_s,
+        s.speed_mps,
+        s.distance_m,
+        s.pose.x_m,
+        s.pose.y_m,
+        s.pose.yaw_rad.to_degrees(),
+        o.rpm,
+        o.t_amb_c,
+        s.t_cabin_c,
+        s.rh_cabin,
+        s.w_cabin_kg_kg,
+        s.co2_ppm,
+        s.t_vent_c,
+        s.rh_vent,
+        o.h_out_w_m2k,
+        o.fan_kg_s,
+        o.q_met_w,
+        o.q_dir_w,
+        o.q_dif_w,
+        o.q_ref_w,
+        o.q_amb_w,
+        o.q_exh_w,
+        o.q_eng_w,
+        o.q_ven_w,
+        o.q_hvac_w,
+        o.q_tot_w,
+        o.q_evap_w,
+        o.condensate_kg_s * 1e3,
+        o.p_compressor_w,
+        o.p_blower_w,
+        o.p_heater_w,
+        o.q_heater_w,
+        s.accel_mps2,
+        s.gear as f64,
+        o.pitch_deg,
+        o.roll_deg,
+        s.setpoint_c,
+        s.t_evap_out_c,
+        o.t_mass_c,
+        o.t_surf_c[0],
+        o.t_surf_c[1],
+        o.t_coolant_c,
+        o.recirc_frac,
+        o.blend,
+        if o.ac { 1.0 } else { 0.0 },
+        o.fuel_hvac_kg_s * 1e6,
+    ]
+}
+
+/// Streams rows to any writer; memory stays one row.
+pub struct CsvWriter<W: Write> {
+    w: W,
+    row: Vec<u8>,
+    pub rows: u64,
+}
+
+impl<W: Write> CsvWriter<W> {
+    pub fn new(mut w: W) -> std::io::Result<Self> {
+        let header: Vec<&str> = COLUMNS.iter().map(|c| c.0).collect();
+        w.write_all(header.join(",").as_bytes())?;
+        w.write_all(b"\n")?;
+        Ok(CsvWriter {
+            w,
+            row: Vec::with_capacity(512),
+            rows: 0,
+        })
+    }
+
+    pub fn write(&mut self, s: &Signals) -> std::io::Result<()> {
+        self.row.clear();
+        for (i, (v, (_, d))) in values(s).iter().zip(COLUMNS.iter()).enumerate() {
+            if i > 0 {
+                self.row.push(b',');
+            }
+            push_fixed(&mut self.row, *v, *d);
+        }
+        self.row.push(b'\n');
+        self.rows += 1;
+        self.w.write_all(&self.row)
+    }
+
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.w.flush()
+    }
+}

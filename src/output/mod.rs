@@ -1,0 +1,6 @@
+//! Consumers of the engine's signals: the CSV trace, the summary (JSON and table), and the
+//! number formatting they share.
+
+pub mod csv;
+pub mod fmt;
+pub mod summary;

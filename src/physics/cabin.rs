@@ -1,0 +1,89 @@
+//! The cabin volume (air, interior mass) and its ambient (config sections `[cabin]`,
+//! `[ambient]`).
+
+use serde::{Deserialize, Serialize};
+
+/// Cabin air volume, interior mass and inside convection.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CabinParams {
+    /// Air volume, m³ (MathWorks example: 3 m³).
+    pub volume_m3: f64,
+    /// Initial cabin temperature (a hot soak: 60), °C; absent: the ambient temperature.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_init_c: Option<f64>,
+    /// Seats, dashboard and trim as one node: mass, specific heat and exposed area.
+    pub interior_mass_kg: f64,
+    pub interior_cp_j_kgk: f64,
+    pub interior_area_m2: f64,
+    /// Inside convection coefficient for surfaces and the interior mass, W/(m² K).
+    pub h_in_w_m2k: f64,
+}
+
+impl Default for CabinParams {
+    fn default() -> Self {
+        Self {
+            volume_m3: 3.0,
+            t_init_c: None,
+            // A mid-size sedan's seats and trim [eng].
+            interior_mass_kg: 40.0,
+            interior_cp_j_kgk: 1200.0,
+            interior_area_m2: 6.0,
+            h_in_w_m2k: 8.0,
+        }
+    }
+}
+
+impl CabinParams {
+    pub fn validate(&self) -> Result<(), String> {
+        use crate::config::check_range as r;
+        r("cabin.volume_m3", self.volume_m3, 0.5, 50.0)?;
+        if let Some(t) = self.t_init_c {
+            r("cabin.t_init_c", t, -50.0, 100.0)?;
+        }
+        r("cabin.interior_mass_kg", self.interior_mass_kg, 0.1, 2000.0)?;
+        r(
+            "cabin.interior_cp_j_kgk",
+            self.interior_cp_j_kgk,
+            100.0,
+            5000.0,
+        )?;
+        r("cabin.interior_area_m2", self.interior_area_m2, 0.0, 100.0)?;
+        r("cabin.h_in_w_m2k", self.h_in_w_m2k, 0.5, 200.0)
+    }
+}
+
+/// The outside air.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AmbientParams {
+    /// Ambient dry-bulb temperature, °C.
+    pub t_c: f64,
+    /// Ambient relative humidity, 0..1.
+    pub rh: f64,
+    /// Barometric pressure, Pa.
+    pub p_pa: f64,
+    /// Ambient CO₂, ppm.
+    pub co2_ppm: f64,
+}
+
+impl Default for AmbientParams {
+    fn default() -> Self {
+        Self {
+            t_c: 30.0,
+            rh: 0.5,
+            p_pa: 101_325.0,
+            co2_ppm: 400.0,
+        }
+    }
+}
+
+impl AmbientParams {
+    pub fn validate(&self) -> Result<(), String> {
+        use crate::config::check_range as r;
+        r("ambient.t_c", self.t_c, -40.0, 55.0)?;
+        r("ambient.rh", self.rh, 0.0, 1.0)?;
+        r("ambient.p_pa", self.p_pa, 50_000.0, 110_000.0)?;
+        r("ambient.co2_ppm", self.co2_ppm, 0.0, 5000.0)
+    }
+}

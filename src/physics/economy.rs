@@ -1,0 +1,64 @@
+//! What the climate system costs: compressor, blower and heater power, HVAC fuel (ICE) and
+//! battery energy (EV).
+
+use super::powertrain::EngineParams;
+
+/// Fuel mass flow for extra shaft power and electrical power, kg/s:
+/// ṁ = (P_shaft + P_elec/η_alt) / (η_marginal LHV).
+pub fn fuel_kg_s(e: &EngineParams, p_shaft_w: f64, p_elec_w: f64) -> f64 {
+    (p_shaft_w + p_elec_w / e.alternator_eff) / (e.eta_marginal * e.lhv_j_kg)
+}
+
+/// Battery power for a wheel power: drawn through the drivetrain, recovered by regen, W.
+pub fn battery_drive_w(p_wheel_w: f64, drivetrain_eff: f64, regen_eff: f64) -> f64 {
+    if p_wheel_w >= 0.0 {
+        p_wheel_w / drivetrain_eff
+    } else {
+        p_wheel_w * regen_eff
+    }
+}
+
+/// Range penalty of the HVAC, percent: 1 − E_drive / (E_drive + E_hvac).
+pub fn range_penalty_pct(e_drive_j: f64, e_hvac_j: f64) -> f64 {
+    let total = e_drive_j + e_hvac_j;
+    if total <= 0.0 {
+        0.0
+    } else {
+        100.0 * e_hvac_j / total
+    }
+}
+
+/// Litres per 100 km from litres over a distance.
+pub fn l_per_100km(litres: f64, distance_m: f64) -> f64 {
+    if distance_m <= 0.0 {
+        0.0
+    } else {
+        litres / (distance_m / 1e5)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hand_computed_fuel() {
+        // 1 kW of compressor shaft power for one hour: 3.6 MJ / (0.25 × 43.4 MJ/kg) = 0.3318 kg
+        // = 0.4454 L of gasoline.
+        let e = EngineParams::default();
+        let kg = fuel_kg_s(&e, 1000.0, 0.0) * 3600.0;
+        assert!((kg - 0.331_797).abs() < 1e-5);
+        assert!((kg / e.fuel_density_kg_l - 0.445_365).abs() < 1e-5);
+        // Over 50 km that is 0.891 L/100 km.
+        assert!((l_per_100km(kg / e.fuel_density_kg_l, 50_000.0) - 0.890_73).abs() < 1e-4);
+        // 100 W electrical costs 1/0.55 as much fuel as 100 W of shaft.
+        assert!((fuel_kg_s(&e, 0.0, 100.0) / fuel_kg_s(&e, 100.0, 0.0) - 1.0 / 0.55).abs() < 1e-12);
+    }
+
+    #[test]
+    fn range_penalty() {
+        assert!((range_penalty_pct(3.0, 1.0) - 25.0).abs() < 1e-12);
+        assert_eq!(range_penalty_pct(0.0, 0.0), 0.0);
+        assert_eq!(battery_drive_w(-1000.0, 0.9, 0.6), -600.0);
+    }
+}

@@ -1,0 +1,633 @@
+//! The coupled cabin model: state, per-run constants, and the fixed-step `step`.
+//!
+//! Every flux is evaluated once from the state at the start of the step and then applied to
+//! every store it leaves and enters (explicit Euler on fluxes), so energy, water and CO₂ close
+//! to round-off each step; the residuals are computed against independently summed boundary
+//! flows and reported.
+
+use super::control::{self, Commands, ControlMode, Pi};
+use super::economy;
+use super::hvac::{self, Air};
+use super::powertrain::{t_engine_c, t_exhaust_c};
+use super::psychro::{self, cp_moist, enthalpy_j_kg, h_liquid_j_kg, t_from_h};
+use super::sun::{SunDay, SunState};
+use super::surface::{FACINGS, Facing, N_SURF, SurfaceConst};
+use super::vehicle::Powertrain;
+use crate::config::Config;
+
+/// What the drive cycle and route give the model at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Kinematics {
+    /// Simulated time since the start, s.
+    pub t_s: f64,
+    pub speed_mps: f64,
+    pub accel_mps2: f64,
+    /// Lateral acceleration, positive toward the left, m/s².
+    pub a_lat_mps2: f64,
+    /// Road grade (rise over run).
+    pub grade: f64,
+    /// Yaw of the vehicle, radians counter-clockwise from east.
+    pub yaw_rad: f64,
+}
+
+/// The model's state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Cabin air enthalpy, J per kg dry air; humidity ratio, kg/kg; CO₂ mass ratio, kg/kg.
+    pub h_cabin_j_kg: f64,
+    pub w_cabin: f64,
+    pub c_co2: f64,
+    pub t_mass_c: f64,
+    pub t_surf_c: [f64; N_SURF],
+    /// The parts of each surface temperature driven by direct, diffuse and reflected sun, K.
+    pub t_sol_k: [[f64; 3]; N_SURF],
+    /// Actuator positions after their lags.
+    pub fan_kg_s: f64,
+    pub recirc_frac: f64,
+    pub blend: f64,
+    pub t_coolant_c: f64,
+    pub gear: usize,
+    pub pitch_deg: f64,
+    pub roll_deg: f64,
+    pub pi: Pi,
+    /// The sun, refreshed once per simulated second (it moves 0.004° a second).
+    sun: SunState,
+    sun_t_s: f64,
+}
+
+/// Everything one step computed: loads, flows, powers. Signed: positive heats the cabin.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepOut {
+    /// The state the fluxes were evaluated at (the start of the step).
+    pub t_cabin_c: f64,
+    pub w_cabin: f64,
+    pub c_co2: f64,
+    pub t_mass_c: f64,
+    pub t_surf_c: [f64; N_SURF],
+    pub t_coolant_c: f64,
+    pub gear: usize,
+    pub pitch_deg: f64,
+    pub roll_deg: f64,
+    pub t_amb_c: f64,
+    pub h_out_w_m2k: f64,
+    pub q_met_w: f64,
+    pub q_dir_w: f64,
+    pub q_dif_w: f64,
+    pub q_ref_w: f64,
+    pub q_amb_w: f64,
+    pub q_exh_w: f64,
+    pub q_eng_w: f64,
+    pub q_ven_w: f64,
+    pub q_ven_sens_w: f64,
+    pub q_hvac_w: f64,
+    /// Fresh-air part of `q_hvac_w`: (1 − r) ṁ (h_amb − h_cabin).
+    pub q_hvac_fresh_w: f64,
+    pub q_tot_w: f64,
+    pub vent: Air,
+    pub evap_out: Air,
+    pub fan_kg_s: f64,
+    pub recirc_frac: f64,
+    pub blend: f64,
+    pub ac: bool,
+    pub infiltration_kg_s: f64,
+    pub q_evap_w: f64,
+    pub condensate_kg_s: f64,
+    pub q_heater_w: f64,
+    pub p_compressor_w: f64,
+    pub p_blower_w: f64,
+    /// Electrical heater power (EV), W; 0 for a coolant heater core.
+    pub p_heater_w: f64,
+    /// HVAC fuel (ICE), kg/s, or HVAC battery power (EV), W.
+    pub fuel_hvac_kg_s: f64,
+    pub p_hvac_battery_w: f64,
+    pub p_wheel_w: f64,
+    pub p_drive_battery_w: f64,
+    pub rpm: f64,
+    pub wheel_loads_n: [f64; 4],
+    /// This step's conservation residuals: J, kg water, kg CO₂.
+    pub residual_energy_j: f64,
+    pub residual_water_kg: f64,
+    pub residual_co2_kg: f64,
+    /// Stored energy, water and CO₂ after the step (for the run's relative residuals).
+    pub stored_energy_j: f64,
+    pub throughput_energy_j: f64,
+}
+
+/// Constants derived from the config; rebuilt when a live setting changes.
+#[derive(Debug, Clone)]
+struct Derived {
+    p_pa: f64,
+    amb: Air,
+    c_amb: f64,
+    rho_amb: f64,
+    m_da_kg: f64,
+    c_mass_j_k: f64,
+    ha_mass_w_k: f64,
+    surf: [SurfaceConst; N_SURF],
+    q_met_w: f64,
+    moisture_kg_s: f64,
+    co2_kg_s: f64,
+    w_sat_evap: f64,
+    h_sat_evap: f64,
+    cop: f64,
+    ev_cop: f64,
+    sun_day: SunDay,
+    tc_ideal_s: f64,
+}
+
+/// The model: parameters, derived constants and state.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub cfg: Config,
+    d: Derived,
+    pub state: State,
+    pub out: StepOut,
+    /// Lag factors for the current dt: blower, blend, flap, body.
+    lag_dt: f64,
+    lag: [f64; 4],
+}
+
+fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
+    let p_pa = cfg.ambient.p_pa;
+    let w_amb = psychro::w_from_rh(cfg.ambient.t_c, cfg.ambient.rh, p_pa);
+    let s = cfg.surfaces.as_array();
+    let surf = std::array::from_fn(|i| SurfaceConst::new(s[i], FACINGS[i]));
+    let w_sat_evap = psychro::w_sat(cfg.hvac.t_evap_c, p_pa);
+    Derived {
+        p_pa,
+        amb: Air::from_tw(cfg.ambient.t_c, w_amb),
+        c_amb: psychro::co2_ratio_from_ppm(cfg.ambient.co2_ppm),
+        rho_amb: psychro::density_kg_m3(cfg.ambient.t_c, w_amb, p_pa),
+        m_da_kg,
+        c_mass_j_k: cfg.cabin.interior_mass_kg * cfg.cabin.interior_cp_j_kgk,
+        ha_mass_w_k: cfg.cabin.h_in_w_m2k * cfg.cabin.interior_area_m2,
+        surf,
+        q_met_w: cfg.occupants.q_met_w(),
+        moisture_kg_s: cfg.occupants.moisture_kg_s(),
+        co2_kg_s: cfg.occupants.co2_kg_s(),
+        w_sat_evap,
+        h_sat_evap: enthalpy_j_kg(cfg.hvac.t_evap_c, w_sat_evap),
+        cop: cfg.hvac.cop(cfg.ambient.t_c),
+        ev_cop: cfg.ev.cop(cfg.ambient.t_c),
+        sun_day: cfg.sun.day(),
+        tc_ideal_s: control::pulldown_tc_s(
+            cfg.control.pulldown_s,
+            t0_cabin_c,
+            cfg.control.setpoint_c,
+        ),
+    }
+}
+
+fn stored_energy(d: &Derived, s: &State) -> f64 {
+    let mut e = d.m_da_kg * s.h_cabin_j_kg + d.c_mass_j_k * s.t_mass_c;
+    for i in 0..N_SURF {
+        e += d.surf[i].c_j_k * s.t_surf_c[i];
+    }
+    e
+}
+
+fn lag_factor(dt: f64, tau: f64) -> f64 {
+    if tau <= 0.0 {
+        1.0
+    } else {
+        1.0 - (-dt / tau).exp()
+    }
+}
+
+impl Model {
+    /// A model at its initial state: cabin, surfaces and interior at `cabin.t_init_c` (or the
+    /// ambient), humidity and CO₂ of the ambient, actuators at their settings, coolant cold.
+    pub fn new(cfg: Config) -> Self {
+        let t0 = cfg.cabin.t_init_c.unwrap_or(cfg.ambient.t_c);
+        let p_pa = cfg.ambient.p_pa;
+        let w0 = psychro::w_from_rh(cfg.ambient.t_c, cfg.ambient.rh, p_pa);
+        let m_da = psychro::dry_air_mass_kg(cfg.cabin.volume_m3, t0, w0, p_pa);
+        let d = derive(&cfg, m_da, t0);
+        let state = State {
+            h_cabin_j_kg: enthalpy_j_kg(t0, w0),
+            w_cabin: w0,
+            c_co2: d.c_amb,
+            t_mass_c: t0,
+            t_surf_c: [t0; N_SURF],
+            t_sol_k: [[0.0; 3]; N_SURF],
+            fan_kg_s: 0.0,
+            recirc_frac: 0.0,
+            blend: 0.0,
+            t_coolant_c: match cfg.vehicle.powertrain {
+                Powertrain::Ice => cfg.engine.t_coolant_init_c.unwrap_or(cfg.ambient.t_c),
+                Powertrain::Ev => cfg.ev.t_supply_c,
+            },
+            gear: 0,
+            pitch_deg: 0.0,
+            roll_deg: 0.0,
+            pi: Pi::default(),
+            sun: SunState::default(),
+            sun_t_s: f64::NEG_INFINITY,
+        };
+        let mut m = Model {
+            cfg,
+            d,
+            state,
+            out: StepOut::default(),
+            lag_dt: f64::NAN,
+            lag: [1.0; 4],
+        };
+        // Actuators start where the controls are (the engine was not just switched on).
+        let c = m.commands(0.0);
+        m.state.fan_kg_s = c.fan_kg_s;
+        m.state.blend = c.blend;
+        m.state.recirc_frac = if c.recirc {
+            m.cfg.hvac.recirc_fraction
+        } else {
+            0.0
+        };
+        m.state.pi = Pi::default();
+        m.out.stored_energy_j = m.stored_energy_j();
+        m
+    }
+
+    /// Re-derive constants after `cfg` changed between steps (a live setting).
+    pub fn refresh(&mut self) {
+        let t0 = self.cfg.cabin.t_init_c.unwrap_or(self.cfg.ambient.t_c);
+        self.d = derive(&self.cfg, self.d.m_da_kg, t0);
+        self.state.sun_t_s = f64::NEG_INFINITY;
+    }
+
+    pub fn t_cabin_c(&self) -> f64 {
+        t_from_h(self.state.h_cabin_j_kg, self.state.w_cabin)
+    }
+    pub fn p_pa(&self) -> f64 {
+        self.d.p_pa
+    }
+    pub fn ambient(&self) -> Air {
+        self.d.amb
+    }
+    pub fn cabin_dry_air_kg(&self) -> f64 {
+        self.d.m_da_kg
+    }
+    pub fn co2_ppm(&self) -> f64 {
+        psychro::co2_ppm_from_ratio(self.state.c_co2)
+    }
+    /// Heat capacity the ideal controller pulls down: cabin air plus interior mass, J/K.
+    pub fn cabin_capacity_j_k(&self) -> f64 {
+        self.d.m_da_kg * cp_moist(self.state.w_cabin) + self.d.c_mass_j_k
+    }
+
+    /// Energy stored in cabin air, interior mass and body surfaces, J (0 °C, dry-air datum).
+    pub fn stored_energy_j(&self) -> f64 {
+        stored_energy(&self.d, &self.state)
+    }
+
+    /// Loop commands for this step from the controller (manual settings, or auto PI).
+    fn commands(&mut self, dt: f64) -> Commands {
+        let h = &self.cfg.hvac;
+        match self.cfg.control.mode {
+            ControlMode::Manual | ControlMode::Ideal => Commands {
+                fan_kg_s: h.fan_kg_s,
+                blend: h.heat,
+                ac: h.ac,
+                recirc: h.recirc,
+            },
+            ControlMode::Auto => {
+                let t_c = self.t_cabin_c();
+                let demand = self.state.pi.demand(&self.cfg.control, t_c, dt);
+                control::auto_commands(&self.cfg.control, demand, self.d.amb.t_c, h.recirc)
+            }
+        }
+    }
+
+    /// Advance the state by `dt` seconds under the given kinematics.
+    pub fn step(&mut self, dt: f64, k: &Kinematics) -> &StepOut {
+        if dt != self.lag_dt {
+            let h = &self.cfg.hvac;
+            self.lag = [
+                lag_factor(dt, h.blower_tau_s),
+                lag_factor(dt, h.blend_tau_s),
+                lag_factor(dt, h.flap_tau_s),
+                lag_factor(dt, self.cfg.vehicle.body_tau_s),
+            ];
+            self.lag_dt = dt;
+        }
+        let cmd = self.commands(dt);
+        let ideal = self.cfg.control.mode == ControlMode::Ideal;
+        let e_before = self.out.stored_energy_j;
+        let (w_before, c_before) = (self.state.w_cabin, self.state.c_co2);
+
+        let d = &self.d;
+        let cfg = &self.cfg;
+        let s = &mut self.state;
+        let t_c = t_from_h(s.h_cabin_j_kg, s.w_cabin);
+        let (t_mass0, t_surf0, t_cool0) = (s.t_mass_c, s.t_surf_c, s.t_coolant_c);
+        let (pitch0, roll0, blend0) = (s.pitch_deg, s.roll_deg, s.blend);
+        let amb = d.amb;
+        let air_speed = k.speed_mps + cfg.convection.wind_mps;
+        let h_o = cfg.convection.h_out(air_speed);
+        let h_i = cfg.cabin.h_in_w_m2k;
+
+        // Sun on each surface. Surface bearings follow the vehicle's yaw.
+        if k.t_s - s.sun_t_s >= 1.0 || k.t_s < s.sun_t_s {
+            s.sun = d.sun_day.at_run_time(k.t_s);
+            s.sun_t_s = k.t_s;
+        }
+        let sun = s.sun;
+        let lit = sun.e_b_w_m2 > 0.0 || sun.e_d_w_m2 > 0.0;
+        let (sin_b, cos_b) = if lit {
+            sun.altitude_rad.sin_cos()
+        } else {
+            (0.0, 0.0)
+        };
+        let (sin_da, cos_da) = if lit {
+            let front_bearing = std::f64::consts::FRAC_PI_2 - k.yaw_rad;
+            (sun.azimuth_rad - front_bearing).sin_cos()
+        } else {
+            (0.0, 0.0)
+        };
+        let rho_g = cfg.sun.ground_reflectance;
+
+        // Solar heat through a surface is told apart from ambient heat by superposition: the
+        // node equation is linear, so the node's temperature is the sum of a part driven by
+        // each sun component (starting at 0) and the rest. What each part pushes into the
+        // cabin is that load; the ambient load is what the rest pushes.
+        let (mut q_sol, mut q_in_sum, mut q_out_sum) = ([0.0; 3], 0.0, 0.0);
+        let (mut abs_sum, mut trans_sum) = (0.0, 0.0);
+        let mut rate_surf = [0.0; N_SURF];
+        let mut rate_sol = [[0.0; 3]; N_SURF];
+        for (i, sc) in d.surf.iter().enumerate() {
+            let mut irr_w = [0.0; 3];
+            if lit {
+                let irr = |cos_daz: f64| {
+                    sun.on_surface_fast(sin_b, cos_b, sc.cos_tilt, sc.sin_tilt, cos_daz, rho_g)
+                };
+                let e = match sc.facing {
+                    Facing::Front | Facing::Level => irr(cos_da),
+                    Facing::Rear => irr(-cos_da),
+                    Facing::Sides => {
+                        let (l, r) = (irr(-sin_da), irr(sin_da));
+                        super::sun::SurfaceIrradiance {
+                            direct: 0.5 * (l.direct + r.direct),
+                            diffuse: 0.5 * (l.diffuse + r.diffuse),
+                            reflected: 0.5 * (l.reflected + r.reflected),
+                        }
+                    }
+                };
+                irr_w = [
+                    e.direct * sc.area_m2,
+                    e.diffuse * sc.area_m2,
+                    e.reflected * sc.area_m2,
+                ];
+            }
+            let g_out = sc.area_m2 / (1.0 / h_o + sc.r_half);
+            let g_in = sc.area_m2 / (sc.r_half + 1.0 / h_i);
+            let t_s = s.t_surf_c[i];
+            let q_out = g_out * (amb.t_c - t_s);
+            let q_in = g_in * (t_s - t_c);
+            let mut absorbed = 0.0;
+            for c in 0..3 {
+                let a = sc.absorptivity * irr_w[c];
+                let tr = sc.transmissivity * irr_w[c];
+                let rise = s.t_sol_k[i][c];
+                q_sol[c] += tr + g_in * rise;
+                rate_sol[i][c] = (a - (g_out + g_in) * rise) / sc.c_j_k;
+                absorbed += a;
+                trans_sum += tr;
+            }
+            q_in_sum += q_in;
+            q_out_sum += q_out;
+            abs_sum += absorbed;
+            rate_surf[i] = (q_out + absorbed - q_in) / sc.c_j_k;
+        }
+        let [q_dir, q_dif, q_ref] = q_sol;
+        // What the surfaces push in minus their solar parts (transmitted sun goes to the mass).
+        let q_amb = q_in_sum - (q_dir + q_dif + q_ref - trans_sum);
+        let q_mass_to_air = d.ha_mass_w_k * (s.t_mass_c - t_c);
+
+        // Powertrain heat through firewall and tunnel.
+        s.gear = cfg.vehicle.shift(s.gear, k.speed_mps);
+        let rpm = cfg.vehicle.rpm(s.gear, k.speed_mps);
+        let (q_exh, q_eng) = match cfg.vehicle.powertrain {
+            Powertrain::Ice => (
+                cfg.engine.exhaust_area_m2 * cfg.engine.exhaust_u_w_m2k * (t_exhaust_c(rpm) - t_c),
+                cfg.engine.engine_area_m2 * cfg.engine.engine_u_w_m2k * (t_engine_c(rpm) - t_c),
+            ),
+            Powertrain::Ev => (0.0, 0.0),
+        };
+
+        // Leakage.
+        let m_inf = cfg.ventilation.infiltration_kg_s(d.rho_amb, air_speed);
+        let q_ven = m_inf * (amb.h_j_kg - s.h_cabin_j_kg);
+        let q_ven_sens = m_inf * cp_moist(s.w_cabin) * (amb.t_c - t_c);
+
+        // The loop.
+        let cabin_air = Air {
+            t_c,
+            w: s.w_cabin,
+            h_j_kg: s.h_cabin_j_kg,
+        };
+        let m = if ideal { 0.0 } else { s.fan_kg_s };
+        let r = s.recirc_frac;
+        let p_blower = cfg.hvac.blower_power_w(m);
+        let (mut vent, mut evap_out) = (cabin_air, cabin_air);
+        let (q_evap, cond, q_heater, q_hvac);
+        let c_vent;
+        let ac_on;
+        if ideal {
+            let others = d.q_met_w + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven;
+            let q = control::ideal_q_w(
+                others,
+                d.m_da_kg * cp_moist(s.w_cabin) + d.c_mass_j_k,
+                t_c,
+                cfg.control.setpoint_c,
+                d.tc_ideal_s,
+            )
+            .clamp(-cfg.hvac.evap_q_max_w, cfg.control.ideal_heat_max_w);
+            q_hvac = q;
+            q_evap = (-q).max(0.0);
+            q_heater = q.max(0.0);
+            cond = 0.0;
+            c_vent = s.c_co2;
+            ac_on = q < 0.0;
+        } else if m > 0.0 {
+            let mix = cabin_air.mix(amb, 1.0 - r);
+            let blown = Air::from_hw(mix.h_j_kg + p_blower / m, mix.w);
+            let ev = if cmd.ac {
+                hvac::evaporator(
+                    m,
+                    blown,
+                    cfg.hvac.evap_ua_w_k,
+                    cfg.hvac.t_evap_c,
+                    d.w_sat_evap,
+                    d.h_sat_evap,
+                    cfg.hvac.evap_q_max_w,
+                )
+            } else {
+                hvac::EvapResult {
+                    out: blown,
+                    ..Default::default()
+                }
+            };
+            evap_out = ev.out;
+            q_evap = ev.q_w;
+            cond = ev.condensate_kg_s;
+            let (t_hot, q_hot_max) = match cfg.vehicle.powertrain {
+                Powertrain::Ice => (s.t_coolant_c, f64::INFINITY),
+                Powertrain::Ev => (cfg.ev.t_supply_c, cfg.ev.heater_q_max_w),
+            };
+            q_heater = hvac::heater_core_q(
+                s.blend * m,
+                ev.out,
+                cfg.hvac.heater_ua_w_k,
+                t_hot,
+                cfg.hvac.coolant_c_w_k,
+                q_hot_max,
+            );
+            vent = Air::from_hw(ev.out.h_j_kg + q_heater / m, ev.out.w);
+            q_hvac = m * (vent.h_j_kg - s.h_cabin_j_kg);
+            c_vent = s.c_co2 + (1.0 - r) * (d.c_amb - s.c_co2);
+            ac_on = cmd.ac;
+        } else {
+            q_evap = 0.0;
+            cond = 0.0;
+            q_heater = 0.0;
+            q_hvac = 0.0;
+            c_vent = s.c_co2;
+            ac_on = cmd.ac;
+        }
+        let m_fresh = (1.0 - r) * m;
+        let q_hvac_fresh = m_fresh * (amb.h_j_kg - s.h_cabin_j_kg);
+
+        let q_tot = d.q_met_w + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven + q_hvac;
+
+        // Economy.
+        let p_comp = if q_evap > 0.0 { q_evap / d.cop } else { 0.0 };
+        let p_wheel = cfg.vehicle.road_load_n(k.speed_mps, k.accel_mps2, k.grade) * k.speed_mps;
+        let (fuel, p_heater_elec, p_hvac_bat, p_drive_bat) = match cfg.vehicle.powertrain {
+            Powertrain::Ice => (
+                economy::fuel_kg_s(&cfg.engine, p_comp, p_blower),
+                0.0,
+                0.0,
+                0.0,
+            ),
+            Powertrain::Ev => {
+                let ph = q_heater / d.ev_cop;
+                let drive = economy::battery_drive_w(
+                    p_wheel,
+                    cfg.vehicle.drivetrain_eff,
+                    cfg.vehicle.regen_eff,
+                ) + cfg.vehicle.ev_aux_w;
+                (0.0, ph, p_comp + p_blower + ph, drive)
+            }
+        };
+
+        // Apply the fluxes: cabin air, humidity, CO₂.
+        let m_da = d.m_da_kg;
+        let q_air = q_hvac + q_ven + q_in_sum + q_mass_to_air + d.q_met_w + q_exh + q_eng;
+        let dw_rate = m * (vent.w - s.w_cabin) + m_inf * (amb.w - s.w_cabin) + d.moisture_kg_s;
+        let dc_rate = m * (c_vent - s.c_co2) + m_inf * (d.c_amb - s.c_co2) + d.co2_kg_s;
+        s.h_cabin_j_kg += q_air * dt / m_da;
+        s.w_cabin += dw_rate * dt / m_da;
+        s.c_co2 += dc_rate * dt / m_da;
+        s.t_mass_c += (trans_sum - q_mass_to_air) * dt / d.c_mass_j_k;
+        for (t, r) in s.t_surf_c.iter_mut().zip(rate_surf) {
+            *t += r * dt;
+        }
+        for (rises, rates) in s.t_sol_k.iter_mut().zip(rate_sol) {
+            for (t, r) in rises.iter_mut().zip(rates) {
+                *t += r * dt;
+            }
+        }
+
+        // Coolant warm-up (ICE): waste heat in, heater core and radiator out.
+        if cfg.vehicle.powertrain == Powertrain::Ice {
+            let e = &cfg.engine;
+            let p_shaft = p_wheel.max(0.0) / cfg.vehicle.drivetrain_eff
+                + p_comp
+                + p_blower / e.alternator_eff;
+            let q_waste = e.coolant_fraction * (e.idle_fuel_w + p_shaft / e.eta_marginal);
+            let q_rad = e.radiator_w_k * (s.t_coolant_c - e.thermostat_c).max(0.0);
+            s.t_coolant_c += (q_waste - q_heater - q_rad) * dt / e.coolant_capacity_j_k;
+        }
+
+        // Actuators and body attitude follow their targets.
+        let [lb, lbl, lf, lbody] = self.lag;
+        s.fan_kg_s += (cmd.fan_kg_s - s.fan_kg_s) * lb;
+        s.blend += (cmd.blend - s.blend) * lbl;
+        let r_target = if cmd.recirc {
+            cfg.hvac.recirc_fraction
+        } else {
+            0.0
+        };
+        s.recirc_frac += (r_target - s.recirc_frac) * lf;
+        let v = &cfg.vehicle;
+        s.pitch_deg += (v.pitch_deg_per_mps2 * k.accel_mps2 - s.pitch_deg) * lbody;
+        s.roll_deg += (v.roll_deg_per_mps2 * k.a_lat_mps2 - s.roll_deg) * lbody;
+
+        // Conservation against the boundary flows, summed independently of the cabin update.
+        let h_cond = h_liquid_j_kg(cfg.hvac.t_evap_c);
+        let m_out = m_fresh + m_inf; // dry air leaving = fresh air entering
+        let loop_boundary = if ideal {
+            q_hvac
+        } else {
+            m_fresh * amb.h_j_kg - m_fresh * cabin_air.h_j_kg + p_blower + q_heater
+                - q_evap
+                - cond * h_cond
+        };
+        let boundary =
+            q_out_sum + abs_sum + trans_sum + d.q_met_w + q_exh + q_eng + m_inf * amb.h_j_kg
+                - m_inf * cabin_air.h_j_kg
+                + loop_boundary;
+        let stored = stored_energy(d, s);
+        let water_boundary = m_out * amb.w - m_out * w_before + d.moisture_kg_s - cond;
+        let co2_boundary = m_out * d.c_amb - m_out * c_before + d.co2_kg_s;
+
+        self.out = StepOut {
+            t_cabin_c: t_c,
+            w_cabin: w_before,
+            c_co2: c_before,
+            t_mass_c: t_mass0,
+            t_surf_c: t_surf0,
+            t_coolant_c: t_cool0,
+            gear: s.gear,
+            pitch_deg: pitch0,
+            roll_deg: roll0,
+            t_amb_c: amb.t_c,
+            h_out_w_m2k: h_o,
+            q_met_w: d.q_met_w,
+            q_dir_w: q_dir,
+            q_dif_w: q_dif,
+            q_ref_w: q_ref,
+            q_amb_w: q_amb,
+            q_exh_w: q_exh,
+            q_eng_w: q_eng,
+            q_ven_w: q_ven,
+            q_ven_sens_w: q_ven_sens,
+            q_hvac_w: q_hvac,
+            q_hvac_fresh_w: q_hvac_fresh,
+            q_tot_w: q_tot,
+            vent,
+            evap_out,
+            fan_kg_s: m,
+            recirc_frac: r,
+            blend: blend0,
+            ac: ac_on,
+            infiltration_kg_s: m_inf,
+            q_evap_w: q_evap,
+            condensate_kg_s: cond,
+            q_heater_w: q_heater,
+            p_compressor_w: p_comp,
+            p_blower_w: p_blower,
+            p_heater_w: p_heater_elec,
+            fuel_hvac_kg_s: fuel,
+            p_hvac_battery_w: p_hvac_bat,
+            p_wheel_w: p_wheel,
+            p_drive_battery_w: p_drive_bat,
+            rpm,
+            wheel_loads_n: cfg.vehicle.wheel_loads_n(k.accel_mps2, k.a_lat_mps2),
+            residual_energy_j: (stored - e_before) - boundary * dt,
+            residual_water_kg: m_da * (s.w_cabin - w_before) - water_boundary * dt,
+            residual_co2_kg: m_da * (s.c_co2 - c_before) - co2_boundary * dt,
+            stored_energy_j: stored,
+            throughput_energy_j: (q_out_sum.abs() + abs_sum + q_in_sum.abs() + q_air.abs()) * dt,
+        };
+        &self.out
+    }
+}

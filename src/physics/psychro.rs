@@ -1,0 +1,246 @@
+//! Moist-air properties after ASHRAE Handbook of Fundamentals 2017, ch. 1.
+//!
+//! Temperatures in °C unless the name says K, pressures in Pa, humidity ratio in
+//! kg water per kg dry air, enthalpy in J per kg dry air (SI throughout the model;
+//! the handbook's kJ forms are multiplied by 1000).
+
+/// Standard atmospheric pressure at sea level, Pa.
+pub const P_STD_PA: f64 = 101_325.0;
+/// Ratio of molar masses water / dry air used by ASHRAE.
+pub const EPS_W: f64 = 0.621_945;
+/// Specific heat of dry air, J/(kg K).
+pub const CP_DA_J_KGK: f64 = 1006.0;
+/// Specific heat of water vapour, J/(kg K).
+pub const CP_WV_J_KGK: f64 = 1860.0;
+/// Specific heat of liquid water, J/(kg K).
+pub const CP_W_J_KGK: f64 = 4186.0;
+/// Enthalpy of vaporisation at 0 °C as used in the ASHRAE enthalpy form, J/kg.
+pub const H_FG0_J_KG: f64 = 2.501e6;
+/// Gas constant of dry air, J/(kg K).
+pub const R_DA_J_KGK: f64 = 287.042;
+/// Molar mass of dry air and CO2, g/mol.
+pub const M_AIR_G_MOL: f64 = 28.965;
+pub const M_CO2_G_MOL: f64 = 44.01;
+
+const TRIPLE_POINT_K: f64 = 273.16;
+
+/// Saturation vapour pressure over liquid water (T ≥ 0.01 °C) or ice (below), Pa.
+/// Hyland–Wexler 1983 as printed in ASHRAE HOF 2017 ch. 1 eqs. 5 and 6.
+pub fn p_ws_pa(t_c: f64) -> f64 {
+    let t = t_c + 273.15;
+    let ln = if t >= TRIPLE_POINT_K {
+        -5.800_220_6e3 / t + 1.391_499_3 - 4.864_023_9e-2 * t + 4.176_476_8e-5 * t * t
+            - 1.445_209_3e-8 * t * t * t
+            + 6.545_967_3 * t.ln()
+    } else {
+        -5.674_535_9e3 / t + 6.392_524_7 - 9.677_843e-3 * t
+            + 6.221_570_1e-7 * t * t
+            + 2.074_782_5e-9 * t * t * t
+            - 9.484_024e-13 * t * t * t * t
+            + 4.163_501_9 * t.ln()
+    };
+    ln.exp()
+}
+
+/// Humidity ratio from partial vapour pressure, kg/kg.
+pub fn w_from_pw(p_w_pa: f64, p_pa: f64) -> f64 {
+    EPS_W * p_w_pa / (p_pa - p_w_pa)
+}
+
+/// Partial vapour pressure from humidity ratio, Pa.
+pub fn pw_from_w(w: f64, p_pa: f64) -> f64 {
+    p_pa * w / (EPS_W + w)
+}
+
+/// Humidity ratio from dry-bulb temperature and relative humidity (0..1), kg/kg.
+pub fn w_from_rh(t_c: f64, rh: f64, p_pa: f64) -> f64 {
+    w_from_pw(rh * p_ws_pa(t_c), p_pa)
+}
+
+/// Saturation humidity ratio, kg/kg.
+pub fn w_sat(t_c: f64, p_pa: f64) -> f64 {
+    w_from_pw(p_ws_pa(t_c), p_pa)
+}
+
+/// Relative humidity (0..1; above 1 means supersaturated) from T and W.
+pub fn rh_from_w(t_c: f64, w: f64, p_pa: f64) -> f64 {
+    pw_from_w(w, p_pa) / p_ws_pa(t_c)
+}
+
+/// Specific enthalpy of moist air, J per kg dry air (ASHRAE eq. 32, ×1000).
+#[inline]
+pub fn enthalpy_j_kg(t_c: f64, w: f64) -> f64 {
+    CP_DA_J_KGK * t_c + w * (H_FG0_J_KG + CP_WV_J_KGK * t_c)
+}
+
+/// Dry-bulb temperature from enthalpy and humidity ratio: the inverse of [`enthalpy_j_kg`].
+#[inline]
+pub fn t_from_h(h_j_kg: f64, w: f64) -> f64 {
+    (h_j_kg - H_FG0_J_KG * w) / (CP_DA_J_KGK + CP_WV_J_KGK * w)
+}
+
+/// Humid specific heat, J/(kg dry air · K).
+#[inline]
+pub fn cp_moist(w: f64) -> f64 {
+    CP_DA_J_KGK + CP_WV_J_KGK * w
+}
+
+/// Enthalpy of liquid water (condensate) at `t_c`, J/kg, referenced like the air enthalpy.
+#[inline]
+pub fn h_liquid_j_kg(t_c: f64) -> f64 {
+    CP_W_J_KGK * t_c
+}
+
+/// Enthalpy of water vapour at `t_c`, J/kg.
+#[inline]
+pub fn h_vapour_j_kg(t_c: f64) -> f64 {
+    H_FG0_J_KG + CP_WV_J_KGK * t_c
+}
+
+/// Dew-point temperature from partial vapour pressure, °C: inverts [`p_ws_pa`] by Newton's
+/// method on ln p, which is smooth on each branch (a few iterations from the Magnus guess).
+pub fn dew_point_c(p_w_pa: f64) -> f64 {
+    if p_w_pa <= 0.0 {
+        return f64::NEG_INFINITY;
+    }
+    let target = p_w_pa.ln();
+    // Magnus first guess.
+    let g = (p_w_pa / 610.94).ln();
+    let mut t = 243.04 * g / (17.625 - g);
+    for _ in 0..50 {
+        let f = p_ws_pa(t).ln() - target;
+        let d = 1e-4;
+        let df = (p_ws_pa(t + d).ln() - p_ws_pa(t - d).ln()) / (2.0 * d);
+        let step = f / df;
+        t -= step;
+        if step.abs() < 1e-9 {
+            break;
+        }
+    }
+    t
+}
+
+/// Wet-bulb temperature from T, W and P, °C (ASHRAE psychrometer equations 33 and 35),
+/// solved by bisection between the dew point and the dry bulb.
+pub fn wet_bulb_c(t_c: f64, w: f64, p_pa: f64) -> f64 {
+    let resid = |twb: f64| {
+        let ws = w_sat(twb, p_pa);
+        let w_calc = if twb >= 0.0 {
+            ((2501.0 - 2.326 * twb) * ws - 1.006 * (t_c - twb))
+                / (2501.0 + 1.86 * t_c - 4.186 * twb)
+        } else {
+            ((2830.0 - 0.24 * twb) * ws - 1.006 * (t_c - twb)) / (2830.0 + 1.86 * t_c - 2.1 * twb)
+        };
+        w_calc - w
+    };
+    let mut lo = dew_point_c(pw_from_w(w, p_pa)).min(t_c) - 1.0;
+    let mut hi = t_c;
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if resid(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo < 1e-9 {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Moist-air density, kg of moist air per m³ (ideal-gas mixture, ASHRAE eq. 28 inverted).
+pub fn density_kg_m3(t_c: f64, w: f64, p_pa: f64) -> f64 {
+    let v = R_DA_J_KGK * (t_c + 273.15) * (1.0 + 1.607_858 * w) / p_pa; // m³ per kg dry air
+    (1.0 + w) / v
+}
+
+/// Dry-air mass in a volume, kg.
+pub fn dry_air_mass_kg(volume_m3: f64, t_c: f64, w: f64, p_pa: f64) -> f64 {
+    let v = R_DA_J_KGK * (t_c + 273.15) * (1.0 + 1.607_858 * w) / p_pa;
+    volume_m3 / v
+}
+
+/// CO2 mole fraction (ppm) ↔ mass ratio (kg CO2 per kg dry air).
+pub fn co2_ratio_from_ppm(ppm: f64) -> f64 {
+    ppm * 1e-6 * M_CO2_G_MOL / M_AIR_G_MOL
+}
+pub fn co2_ppm_from_ratio(c: f64) -> f64 {
+    c * 1e6 * M_AIR_G_MOL / M_CO2_G_MOL
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// PsychroLib 2.5.0 reference points from physics.md §2:
+    /// (T °C, φ, P Pa, p_ws Pa, W g/kg, h kJ/kg, T_dp °C, T_wb °C).
+    type Row = (f64, f64, f64, f64, f64, f64, f64, f64);
+    const REF: [Row; 6] = [
+        (
+            -10.0, 0.80, 101325.0, 259.90, 1.2789, -6.885, -12.490, -10.648,
+        ),
+        (0.0, 0.90, 101325.0, 611.15, 3.3946, 8.490, -1.273, -0.572),
+        (
+            10.0, 1.00, 101325.0, 1227.99, 7.6301, 29.285, 10.000, 10.000,
+        ),
+        (
+            25.0, 0.50, 101325.0, 3169.22, 9.8810, 50.322, 13.864, 17.889,
+        ),
+        (
+            35.0, 0.40, 101325.0, 5627.82, 14.1317, 71.473, 19.385, 23.934,
+        ),
+        (
+            30.0, 0.50, 84000.0, 4246.03, 16.1266, 71.412, 18.447, 21.577,
+        ),
+    ];
+
+    #[test]
+    fn matches_psychrolib_reference_table() {
+        for &(t, rh, p, pws, w_gkg, h_kj, tdp, twb) in &REF {
+            let got_pws = p_ws_pa(t);
+            assert!(
+                (got_pws - pws).abs() / pws < 2e-4,
+                "p_ws({t}) = {got_pws}, want {pws}"
+            );
+            let w = w_from_rh(t, rh, p);
+            assert!(
+                (w * 1e3 - w_gkg).abs() < 2e-3,
+                "W({t},{rh}) = {} g/kg",
+                w * 1e3
+            );
+            let h = enthalpy_j_kg(t, w) / 1e3;
+            assert!((h - h_kj).abs() < 5e-3, "h({t},{rh}) = {h}");
+            let dp = dew_point_c(pw_from_w(w, p));
+            assert!((dp - tdp).abs() < 5e-3, "T_dp({t},{rh}) = {dp}, want {tdp}");
+            let wb = wet_bulb_c(t, w, p);
+            assert!((wb - twb).abs() < 1e-2, "T_wb({t},{rh}) = {wb}, want {twb}");
+            assert!((rh_from_w(t, w, p) - rh).abs() < 1e-12);
+            assert!((t_from_h(enthalpy_j_kg(t, w), w) - t).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn ice_branch_below_triple_point() {
+        // PsychroLib GetSatVapPres: -20 °C over ice 103.26 Pa, -40 °C 12.84 Pa.
+        assert!((p_ws_pa(-20.0) - 103.26).abs() < 0.05);
+        assert!((p_ws_pa(-40.0) - 12.84).abs() < 0.01);
+        // The two branches meet (within 0.1 %) at the triple point.
+        let below = p_ws_pa(0.0099);
+        let above = p_ws_pa(0.0101);
+        assert!((below - above).abs() / above < 1e-3);
+    }
+
+    #[test]
+    fn dry_air_density_at_standard_conditions() {
+        // 20 °C dry air at 101325 Pa: 1.2041 kg/m³.
+        assert!((density_kg_m3(20.0, 0.0, P_STD_PA) - 1.2041).abs() < 1e-3);
+    }
+
+    #[test]
+    fn co2_round_trip() {
+        let c = co2_ratio_from_ppm(400.0);
+        assert!((c - 6.078e-4).abs() < 1e-6);
+        assert!((co2_ppm_from_ratio(c) - 400.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,301 @@
+//! Sun position and clear-sky irradiance: ASHRAE HOF 2009 ch. 14 "tau" model.
+//!
+//! Angles in degrees at the interface; azimuths are compass bearings (0 = north,
+//! 90 = east, clockwise).
+
+use serde::{Deserialize, Serialize};
+
+/// Place, date, clock and sky of the run (config section `[sun]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SunParams {
+    /// Switch the sun off (night, garage, or a sun-free check).
+    pub enabled: bool,
+    /// Latitude, degrees north.
+    pub latitude_deg: f64,
+    /// Longitude, degrees east (west negative).
+    pub longitude_deg: f64,
+    /// Offset of local standard time from UTC, hours (Phoenix: −7).
+    pub utc_offset_h: f64,
+    /// Day of the year, 1..365 (21 July = 202).
+    pub day_of_year: u32,
+    /// Local standard clock time at the start of the run, hours (14.5 = 14:30).
+    pub clock_time_h: f64,
+    /// Beam optical depth of the clear-sky model (ASHRAE climate data; Phoenix July 0.588).
+    pub tau_b: f64,
+    /// Diffuse optical depth (Phoenix July 1.653).
+    pub tau_d: f64,
+    /// Ground reflectance.
+    pub ground_reflectance: f64,
+}
+
+impl Default for SunParams {
+    fn default() -> Self {
+        // A July afternoon in Phoenix: the ASHRAE 2009 check case.
+        Self {
+            enabled: true,
+            latitude_deg: 33.43,
+            longitude_deg: -112.02,
+            utc_offset_h: -7.0,
+            day_of_year: 202,
+            clock_time_h: 14.0,
+            tau_b: 0.588,
+            tau_d: 1.653,
+            ground_reflectance: 0.2,
+        }
+    }
+}
+
+impl SunParams {
+    pub fn validate(&self) -> Result<(), String> {
+        use crate::config::check_range as r;
+        r("sun.latitude_deg", self.latitude_deg, -90.0, 90.0)?;
+        r("sun.longitude_deg", self.longitude_deg, -180.0, 180.0)?;
+        r("sun.utc_offset_h", self.utc_offset_h, -14.0, 14.0)?;
+        r("sun.day_of_year", self.day_of_year as f64, 1.0, 366.0)?;
+        r("sun.clock_time_h", self.clock_time_h, 0.0, 24.0)?;
+        r("sun.tau_b", self.tau_b, 0.1, 2.0)?;
+        r("sun.tau_d", self.tau_d, 0.5, 5.0)?;
+        r("sun.ground_reflectance", self.ground_reflectance, 0.0, 1.0)
+    }
+
+    /// The day's constants (declination, equation of time, E0, air-mass exponents).
+    pub fn day(&self) -> SunDay {
+        let n = self.day_of_year as f64;
+        let decl = (23.45 * (360.0 * (n + 284.0) / 365.0).to_radians().sin()).to_radians();
+        let g = (360.0 * (n - 1.0) / 365.0).to_radians();
+        let et_min = 2.2918
+            * (0.0075 + 0.1868 * g.cos()
+                - 3.2077 * g.sin()
+                - 1.4615 * (2.0 * g).cos()
+                - 4.089 * (2.0 * g).sin());
+        let e0 = 1367.0 * (1.0 + 0.033 * (360.0 * (n - 3.0) / 365.0).to_radians().cos());
+        let (tb, td) = (self.tau_b, self.tau_d);
+        let ab = 1.219 - 0.043 * tb - 0.151 * td - 0.204 * tb * td;
+        let ad = 0.202 + 0.852 * tb - 0.007 * td - 0.357 * tb * td;
+        // Local standard meridian from the UTC offset; AST = LST + ET + (LON − LSM)/15.
+        let lsm = 15.0 * self.utc_offset_h;
+        let ast_offset_h = et_min / 60.0 + (self.longitude_deg - lsm) / 15.0;
+        let lat = self.latitude_deg.to_radians();
+        SunDay {
+            enabled: self.enabled,
+            sin_lat: lat.sin(),
+            cos_lat: lat.cos(),
+            sin_decl: decl.sin(),
+            cos_decl: decl.cos(),
+            e0,
+            tau_b: tb,
+            tau_d: td,
+            ab,
+            ad,
+            ast_offset_h,
+            clock_time_h: self.clock_time_h,
+        }
+    }
+}
+
+/// Constants of one day at one place; `at_solar_time` gives the sun at an instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SunDay {
+    pub enabled: bool,
+    sin_lat: f64,
+    cos_lat: f64,
+    sin_decl: f64,
+    cos_decl: f64,
+    e0: f64,
+    tau_b: f64,
+    tau_d: f64,
+    ab: f64,
+    ad: f64,
+    /// Apparent solar time minus local standard time, hours.
+    pub ast_offset_h: f64,
+    clock_time_h: f64,
+}
+
+/// The sun at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SunState {
+    /// Solar altitude β, radians (negative below the horizon).
+    pub altitude_rad: f64,
+    /// Solar azimuth as a compass bearing, radians.
+    pub azimuth_rad: f64,
+    /// Direct normal irradiance E_b, W/m².
+    pub e_b_w_m2: f64,
+    /// Diffuse horizontal irradiance E_d, W/m².
+    pub e_d_w_m2: f64,
+}
+
+impl SunDay {
+    /// The sun `t_s` seconds after the run's start clock time.
+    pub fn at_run_time(&self, t_s: f64) -> SunState {
+        if !self.enabled {
+            return SunState::default();
+        }
+        let ast = self.clock_time_h + t_s / 3600.0 + self.ast_offset_h;
+        self.at_solar_time(ast)
+    }
+
+    /// The sun at apparent solar time `ast_h` (hours).
+    pub fn at_solar_time(&self, ast_h: f64) -> SunState {
+        let h = (15.0 * (ast_h - 12.0)).to_radians();
+        let (sin_h, cos_h) = h.sin_cos();
+        let sin_b = self.cos_lat * self.cos_decl * cos_h + self.sin_lat * self.sin_decl;
+        let beta = sin_b.clamp(-1.0, 1.0).asin();
+        let cos_b = beta.cos();
+        // Azimuth from south, positive west (ASHRAE), then to a compass bearing.
+        let (sin_phi, cos_phi) = if cos_b > 1e-9 {
+            (
+                sin_h * self.cos_decl / cos_b,
+                (sin_b * self.sin_lat - self.sin_decl) / (cos_b * self.cos_lat),
+            )
+        } else {
+            (0.0, 1.0)
+        };
+        let phi_south = sin_phi.atan2(cos_phi);
+        let azimuth = std::f64::consts::PI + phi_south;
+        if sin_b <= 0.0 {
+            return SunState {
+                altitude_rad: beta,
+                azimuth_rad: azimuth,
+                e_b_w_m2: 0.0,
+                e_d_w_m2: 0.0,
+            };
+        }
+        let beta_deg = beta.to_degrees();
+        let m = 1.0 / (sin_b + 0.50572 * (6.07995 + beta_deg).powf(-1.6364));
+        SunState {
+            altitude_rad: beta,
+            azimuth_rad: azimuth,
+            e_b_w_m2: self.e0 * (-self.tau_b * m.powf(self.ab)).exp(),
+            e_d_w_m2: self.e0 * (-self.tau_d * m.powf(self.ad)).exp(),
+        }
+    }
+}
+
+/// Irradiance on one tilted surface, W/m², split as the heat balance reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfaceIrradiance {
+    pub direct: f64,
+    pub diffuse: f64,
+    pub reflected: f64,
+}
+
+impl SunState {
+    /// Irradiance on a surface of tilt `tilt_rad` (0 = facing up, π/2 = vertical,
+    /// π = facing down) whose outward normal points to compass bearing `az_rad`.
+    pub fn on_surface(
+        &self,
+        cos_tilt: f64,
+        sin_tilt: f64,
+        az_rad: f64,
+        rho_g: f64,
+    ) -> SurfaceIrradiance {
+        if self.e_b_w_m2 <= 0.0 && self.e_d_w_m2 <= 0.0 {
+            return SurfaceIrradiance::default();
+        }
+        self.on_surface_with_cos_az(cos_tilt, sin_tilt, (self.azimuth_rad - az_rad).cos(), rho_g)
+    }
+
+    /// As [`on_surface`](Self::on_surface) with cos(sun azimuth − surface azimuth) given, so a
+    /// caller with several surfaces at right angles needs one sin/cos pair in all.
+    pub fn on_surface_with_cos_az(
+        &self,
+        cos_tilt: f64,
+        sin_tilt: f64,
+        cos_daz: f64,
+        rho_g: f64,
+    ) -> SurfaceIrradiance {
+        let (sin_b, cos_b) = self.altitude_rad.sin_cos();
+        self.on_surface_fast(sin_b, cos_b, cos_tilt, sin_tilt, cos_daz, rho_g)
+    }
+
+    /// The innermost form, with the sun's altitude sine and cosine given.
+    #[inline]
+    pub fn on_surface_fast(
+        &self,
+        sin_b: f64,
+        cos_b: f64,
+        cos_tilt: f64,
+        sin_tilt: f64,
+        cos_daz: f64,
+        rho_g: f64,
+    ) -> SurfaceIrradiance {
+        let cos_theta = cos_b * cos_daz * sin_tilt + sin_b * cos_tilt;
+        let direct = self.e_b_w_m2 * cos_theta.max(0.0);
+        // ASHRAE 2009 eq. 28/29: vertical-surface ratio Y; surfaces tilted past vertical
+        // see the sky only through the Y sin Σ term.
+        let y = (0.55 + 0.437 * cos_theta + 0.313 * cos_theta * cos_theta).max(0.45);
+        let diffuse = if cos_tilt >= 0.0 {
+            self.e_d_w_m2 * (y * sin_tilt + cos_tilt)
+        } else {
+            self.e_d_w_m2 * y * sin_tilt
+        };
+        let reflected =
+            (self.e_b_w_m2 * sin_b.max(0.0) + self.e_d_w_m2) * rho_g * (1.0 - cos_tilt) / 2.0;
+        SurfaceIrradiance {
+            direct,
+            diffuse,
+            reflected,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn phoenix() -> SunDay {
+        SunParams::default().day()
+    }
+
+    #[test]
+    fn phoenix_solar_noon() {
+        let s = phoenix().at_solar_time(12.0);
+        assert!((s.e_b_w_m2 - 727.0).abs() < 1.0, "E_b {}", s.e_b_w_m2);
+        assert!((s.e_d_w_m2 - 249.8).abs() < 1.0, "E_d {}", s.e_d_w_m2);
+        // Sun due south at noon.
+        assert!((s.azimuth_rad.to_degrees() - 180.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn phoenix_two_pm() {
+        let s = phoenix().at_solar_time(14.0);
+        assert!((s.e_b_w_m2 - 689.5).abs() < 1.0, "DNI {}", s.e_b_w_m2);
+        assert!((s.e_d_w_m2 - 233.7).abs() < 1.0, "DHI {}", s.e_d_w_m2);
+        let horiz = s.on_surface(1.0, 0.0, 0.0, 0.2);
+        let global = horiz.direct + horiz.diffuse + horiz.reflected;
+        assert!((global - 833.3).abs() < 1.5, "GHI {global}");
+        assert_eq!(horiz.reflected, 0.0);
+        // Afternoon: the sun is west of south.
+        let az = s.azimuth_rad.to_degrees();
+        assert!(az > 180.0 && az < 300.0, "{az}");
+    }
+
+    #[test]
+    fn night_is_dark_and_surfaces_facing_away_get_no_beam() {
+        let d = phoenix();
+        let night = d.at_solar_time(0.0);
+        assert_eq!(night.e_b_w_m2, 0.0);
+        let s = d.at_solar_time(12.0);
+        // A vertical north wall at noon in July at 33° N: the sun is south (no beam).
+        let north = s.on_surface(0.0, 1.0, 0.0, 0.2);
+        assert_eq!(north.direct, 0.0);
+        assert!(north.diffuse > 0.0 && north.reflected > 0.0);
+        // A downward-facing floor sees only the ground.
+        let floor = s.on_surface(-1.0, 0.0, 0.0, 0.2);
+        assert_eq!(floor.direct, 0.0);
+        assert!(floor.diffuse.abs() < 1e-9);
+        assert!(floor.reflected > 0.0);
+    }
+
+    #[test]
+    fn clock_time_maps_to_solar_time() {
+        // Phoenix (112.02° W, UTC−7, LSM 105° W): AST ≈ LST − 28 min + ET (≈ −6.4 min on 21 July).
+        let d = phoenix();
+        assert!(
+            (d.ast_offset_h * 60.0 - (-28.08 - 6.4)).abs() < 0.5,
+            "{}",
+            d.ast_offset_h * 60.0
+        );
+    }
+}

@@ -1,0 +1,197 @@
+//! Body surfaces: one thermal node per surface with outside convection, conduction split in
+//! two halves around the node, and inside convection; solar absorbed at the node and, for
+//! glass, transmitted to the interior mass.
+
+use serde::{Deserialize, Serialize};
+
+/// One body surface (config sections `[surfaces.roof]` … `[surfaces.floor]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceParams {
+    /// Area, m².
+    pub area_m2: f64,
+    /// Tilt from horizontal, degrees: 0 faces up, 90 vertical, 180 faces down.
+    pub tilt_deg: f64,
+    /// Wall thickness, m.
+    pub thickness_m: f64,
+    /// Thermal conductivity, W/(m K).
+    pub k_w_mk: f64,
+    /// Mass and specific heat of the node.
+    pub mass_kg: f64,
+    pub cp_j_kgk: f64,
+    /// Solar absorptivity and transmissivity (0 for opaque panels).
+    pub absorptivity: f64,
+    pub transmissivity: f64,
+}
+
+/// Which way a surface faces relative to the vehicle; fixed by its name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Facing {
+    /// Faces along the direction of travel (windshield).
+    Front,
+    Rear,
+    /// Half of the area faces left, half right (side glass, doors).
+    Sides,
+    /// Roof and floor: the azimuth does not matter at tilt 0 or 180.
+    Level,
+}
+
+/// The six surfaces, in the order their nodes are stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Surfaces {
+    pub roof: SurfaceParams,
+    pub windshield: SurfaceParams,
+    pub rear_glass: SurfaceParams,
+    pub side_glass: SurfaceParams,
+    pub doors: SurfaceParams,
+    pub floor: SurfaceParams,
+}
+
+pub const N_SURF: usize = 6;
+pub const SURFACE_NAMES: [&str; N_SURF] = [
+    "roof",
+    "windshield",
+    "rear_glass",
+    "side_glass",
+    "doors",
+    "floor",
+];
+pub const FACINGS: [Facing; N_SURF] = [
+    Facing::Level,
+    Facing::Front,
+    Facing::Rear,
+    Facing::Sides,
+    Facing::Sides,
+    Facing::Level,
+];
+
+fn glass(area_m2: f64, tilt_deg: f64, mass_kg: f64) -> SurfaceParams {
+    // MathWorks example glass: 4 mm, k 0.96, 36.4 kg for 3.5 m² (10.4 kg/m²), c 840 [src];
+    // solar α 0.3, τ 0.5 for clear laminated/tempered glass [eng].
+    SurfaceParams {
+        area_m2,
+        tilt_deg,
+        thickness_m: 0.004,
+        k_w_mk: 0.96,
+        mass_kg,
+        cp_j_kgk: 840.0,
+        absorptivity: 0.3,
+        transmissivity: 0.5,
+    }
+}
+
+impl Default for Surfaces {
+    fn default() -> Self {
+        Self {
+            // Roof: MathWorks 2 m², 40 mm, k 0.08, 30 kg, c 500 [src]; α 0.6 mid-tone paint [eng].
+            roof: SurfaceParams {
+                area_m2: 2.0,
+                tilt_deg: 0.0,
+                thickness_m: 0.04,
+                k_w_mk: 0.08,
+                mass_kg: 30.0,
+                cp_j_kgk: 500.0,
+                absorptivity: 0.6,
+                transmissivity: 0.0,
+            },
+            // Glass 3.5 m² in all, split as on a mid-size sedan [eng].
+            windshield: glass(1.2, 30.0, 12.48),
+            rear_glass: glass(0.8, 35.0, 8.32),
+            side_glass: glass(1.5, 70.0, 15.6),
+            // Doors: MathWorks 4 m², 60 mm, k 0.08, 75 kg, c 500 [src].
+            doors: SurfaceParams {
+                area_m2: 4.0,
+                tilt_deg: 90.0,
+                thickness_m: 0.06,
+                k_w_mk: 0.08,
+                mass_kg: 75.0,
+                cp_j_kgk: 500.0,
+                absorptivity: 0.6,
+                transmissivity: 0.0,
+            },
+            // Floor pan with carpet and insulation [eng]; sees the ground only.
+            floor: SurfaceParams {
+                area_m2: 2.5,
+                tilt_deg: 180.0,
+                thickness_m: 0.04,
+                k_w_mk: 0.08,
+                mass_kg: 40.0,
+                cp_j_kgk: 500.0,
+                absorptivity: 0.6,
+                transmissivity: 0.0,
+            },
+        }
+    }
+}
+
+impl Surfaces {
+    pub fn as_array(&self) -> [&SurfaceParams; N_SURF] {
+        [
+            &self.roof,
+            &self.windshield,
+            &self.rear_glass,
+            &self.side_glass,
+            &self.doors,
+            &self.floor,
+        ]
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        use crate::config::check_range as r;
+        for (name, s) in SURFACE_NAMES.iter().zip(self.as_array()) {
+            let k = |f: &str| format!("surfaces.{name}.{f}");
+            r(&k("area_m2"), s.area_m2, 0.0, 50.0)?;
+            r(&k("tilt_deg"), s.tilt_deg, 0.0, 180.0)?;
+            r(&k("thickness_m"), s.thickness_m, 1e-4, 0.5)?;
+            r(&k("k_w_mk"), s.k_w_mk, 1e-3, 500.0)?;
+            r(&k("mass_kg"), s.mass_kg, 0.01, 1000.0)?;
+            r(&k("cp_j_kgk"), s.cp_j_kgk, 100.0, 5000.0)?;
+            r(&k("absorptivity"), s.absorptivity, 0.0, 1.0)?;
+            r(&k("transmissivity"), s.transmissivity, 0.0, 1.0)?;
+            r(
+                &format!("surfaces.{name}.absorptivity + transmissivity"),
+                s.absorptivity + s.transmissivity,
+                0.0,
+                1.0,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Per-surface constants derived once per run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceConst {
+    pub area_m2: f64,
+    /// Half the conduction resistance, m² K / W.
+    pub r_half: f64,
+    /// Heat capacity, J/K.
+    pub c_j_k: f64,
+    pub cos_tilt: f64,
+    pub sin_tilt: f64,
+    pub absorptivity: f64,
+    pub transmissivity: f64,
+    pub facing: Facing,
+}
+
+impl SurfaceConst {
+    pub fn new(p: &SurfaceParams, facing: Facing) -> Self {
+        let tilt = p.tilt_deg.to_radians();
+        SurfaceConst {
+            area_m2: p.area_m2,
+            r_half: 0.5 * p.thickness_m / p.k_w_mk,
+            c_j_k: p.mass_kg * p.cp_j_kgk,
+            cos_tilt: tilt.cos(),
+            sin_tilt: tilt.sin(),
+            absorptivity: p.absorptivity,
+            transmissivity: p.transmissivity,
+            facing,
+        }
+    }
+
+    /// Steady overall U, W/(m² K): 1/(1/h_o + λ/k + 1/h_i), the zero-capacity limit of the node.
+    pub fn u_steady(&self, h_out: f64, h_in: f64) -> f64 {
+        1.0 / (1.0 / h_out + 2.0 * self.r_half + 1.0 / h_in)
+    }
+}

@@ -1,0 +1,67 @@
+//! Leakage and infiltration: outside air pushed in through body gaps by the ram pressure of
+//! driving, at least a still-air minimum. The same flow leaves at the cabin state.
+
+use serde::{Deserialize, Serialize};
+
+/// Config section `[ventilation]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VentilationParams {
+    /// Effective leak area, m², and its discharge coefficient (MathWorks example: 4e-3, 0.8).
+    pub leak_area_m2: f64,
+    pub leak_cd: f64,
+    /// Share of the dynamic pressure ½ρV² that drives flow through the leaks [eng].
+    pub leak_cp: f64,
+    /// Infiltration when parked (stack effect, gusts), kg/s [eng].
+    pub infiltration_min_kg_s: f64,
+}
+
+impl Default for VentilationParams {
+    fn default() -> Self {
+        Self {
+            leak_area_m2: 4e-3,
+            leak_cd: 0.8,
+            leak_cp: 0.02,
+            infiltration_min_kg_s: 0.002,
+        }
+    }
+}
+
+impl VentilationParams {
+    pub fn validate(&self) -> Result<(), String> {
+        use crate::config::check_range as r;
+        r("ventilation.leak_area_m2", self.leak_area_m2, 0.0, 0.1)?;
+        r("ventilation.leak_cd", self.leak_cd, 0.0, 1.0)?;
+        r("ventilation.leak_cp", self.leak_cp, 0.0, 1.0)?;
+        r(
+            "ventilation.infiltration_min_kg_s",
+            self.infiltration_min_kg_s,
+            0.0,
+            0.1,
+        )
+    }
+
+    /// ṁ = ρ C_d A √(2 Δp / ρ) with Δp = c_p ½ρV²  ⇒  ρ C_d A √c_p V; kg/s.
+    pub fn infiltration_kg_s(&self, rho_kg_m3: f64, air_speed_mps: f64) -> f64 {
+        let ram = rho_kg_m3
+            * self.leak_cd
+            * self.leak_area_m2
+            * self.leak_cp.sqrt()
+            * air_speed_mps.abs();
+        ram.max(self.infiltration_min_kg_s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orifice_flow_from_ram_pressure() {
+        let p = VentilationParams::default();
+        assert_eq!(p.infiltration_kg_s(1.2, 0.0), 0.002);
+        // 30 m/s: Δp = 0.02 × ½ 1.2 30² = 10.8 Pa; v = √(2 × 10.8 / 1.2) = 4.24 m/s.
+        let want = 1.2 * 0.8 * 4e-3 * (2.0f64 * 10.8 / 1.2).sqrt();
+        assert!((p.infiltration_kg_s(1.2, 30.0) - want).abs() < 1e-12);
+    }
+}

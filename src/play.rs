@@ -1,0 +1,217 @@
+//! Headless playback: a cycle through the engine as fast as the machine allows (or paced),
+//! with a script of settings changes, a streamed CSV and a summary.
+
+use crate::config::{Config, ConfigBuilder};
+use crate::cycle::{self, Cycle};
+use crate::engine::{Engine, Summary};
+use crate::output::csv::CsvWriter;
+use crate::script::Script;
+use std::io::{BufWriter, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+#[derive(Debug, Clone)]
+pub struct PlayOptions {
+    pub cycle: String,
+    pub configs: Vec<PathBuf>,
+    pub sets: Vec<String>,
+    pub script: Option<PathBuf>,
+    pub out: Option<PathBuf>,
+    pub summary: Option<PathBuf>,
+    /// CSV rows per simulated second.
+    pub rate_hz: f64,
+    pub repeat: usize,
+    /// Simulated seconds per wall second to pace at; `None` runs flat out.
+    pub pace: Option<f64>,
+    pub progress: bool,
+    pub cycles_dir: PathBuf,
+}
+
+impl Default for PlayOptions {
+    fn default() -> Self {
+        Self {
+            cycle: "lap".into(),
+            configs: Vec::new(),
+            sets: Vec::new(),
+            script: None,
+            out: None,
+            summary: None,
+            rate_hz: 1.0,
+            repeat: 1,
+            pace: None,
+            progress: false,
+            cycles_dir: PathBuf::from("cycles"),
+        }
+    }
+}
+
+/// Build a config from files and `--set`s over the defaults.
+pub fn build_config(files: &[PathBuf], sets: &[String]) -> Result<Config, String> {
+    let mut b = ConfigBuilder::new();
+    for f in files {
+        b.file(f)?;
+    }
+    for s in sets {
+        b.set(s)?;
+    }
+    b.build()
+}
+
+/// Load the cycle a run asks for, repeated.
+pub fn load_cycle(spec: &str, cycles_dir: &Path, repeat: usize) -> Result<Cycle, String> {
+    if repeat == 0 {
+        return Err("--repeat must be at least 1".into());
+    }
+    Ok(cycle::load(spec, cycles_dir)?.repeated(repeat))
+}
+
+pub struct PlayResult {
+    pub summary: Summary,
+    pub interrupted: bool,
+    pub rows: u64,
+}
+
+/// Run a playback. `stop` ends it early (Ctrl-C): outputs written so far are flushed and the
+/// summary covers the part that ran.
+pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> {
+    if !(opts.rate_hz.is_finite() && opts.rate_hz > 0.0) {
+        return Err(format!(
+            "--rate {} must be a positive number of rows per second",
+            opts.rate_hz
+        ));
+    }
+    let cfg = build_config(&opts.configs, &opts.sets)?;
+    let cycle = load_cycle(&opts.cycle, &opts.cycles_dir, opts.repeat)?;
+    let script = match &opts.script {
+        Some(p) => {
+            let s = Script::load(p)?;
+            s.check(&p.display().to_string(), &cfg)?;
+            s
+        }
+        None => Script::default(),
+    };
+    let mut engine = Engine::new(cfg, cycle)?;
+    let mut csv = match &opts.out {
+        Some(p) => {
+            let f = std::fs::File::create(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            Some(
+                CsvWriter::new(BufWriter::with_capacity(1 << 16, f))
+                    .map_err(|e| format!("{}: {e}", p.display()))?,
+            )
+        }
+        None => None,
+    };
+    let out_name = opts
+        .out
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+    let io_err = |e: std::io::Error| format!("{out_name}: {e}");
+
+    let start = Instant::now();
+    let row_every_s = 1.0 / opts.rate_hz;
+    let dt = engine.dt_s();
+    let mut next_row = 0u64;
+    let mut next_event = 0usize;
+    let mut interrupted = false;
+    let progress = opts.progress && std::io::stderr().is_terminal() && engine.end_s() / dt > 2e5;
+    let mut last_progress = Instant::now();
+    let script_name = opts
+        .script
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+
+    while !engine.finished() {
+        let t = engine.steps() as f64 * dt;
+        while next_event < script.events.len() && script.events[next_event].time_s <= t + 1e-9 * dt
+        {
+            let ev = &script.events[next_event];
+            engine
+                .apply(&ev.setting)
+                .map_err(|m| format!("{script_name}: line {}: {m}", ev.line))?;
+            next_event += 1;
+        }
+        engine.advance();
+        if let Some(w) = csv.as_mut()
+            && t + 1e-6 * dt >= next_row as f64 * row_every_s
+        {
+            w.write(&engine.signals()).map_err(io_err)?;
+            while (next_row as f64) * row_every_s <= t + 1e-6 * dt {
+                next_row += 1;
+            }
+        }
+        if engine.steps() & 0xFFF == 0 {
+            if stop.load(Ordering::Relaxed) {
+                interrupted = true;
+                break;
+            }
+            if let Some(pace) = opts.pace {
+                let due = Duration::from_secs_f64(engine.time_s() / pace);
+                let el = start.elapsed();
+                if due > el {
+                    std::thread::sleep(due - el);
+                }
+            }
+            if progress && last_progress.elapsed() > Duration::from_millis(250) {
+                last_progress = Instant::now();
+                draw_progress(
+                    engine.time_s(),
+                    engine.end_s(),
+                    start.elapsed().as_secs_f64(),
+                );
+            }
+        }
+        if opts.pace.is_some() && engine.steps() & 0xFFF != 0 && engine.steps() % 8 == 0 {
+            let due = Duration::from_secs_f64(engine.time_s() / opts.pace.unwrap_or(1.0));
+            let el = start.elapsed();
+            if due > el {
+                std::thread::sleep(due - el);
+            }
+        }
+    }
+    if !interrupted {
+        // The final instant, so the trace ends at the cycle's end.
+        if let Some(w) = csv.as_mut() {
+            let s = engine.signals();
+            if (next_row as f64) * row_every_s <= s.time_s + 1e-6 * dt {
+                w.write(&s).map_err(io_err)?;
+            }
+        }
+    }
+    if progress {
+        eprint!("\r\x1b[2K");
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let rows = csv.as_ref().map(|w| w.rows).unwrap_or(0);
+    if let Some(w) = csv.as_mut() {
+        w.flush().map_err(io_err)?;
+    }
+    let summary = engine.summary(wall);
+    if let Some(p) = &opts.summary {
+        let mut f = std::fs::File::create(p).map_err(|e| format!("{}: {e}", p.display()))?;
+        f.write_all(crate::output::summary::to_json(&summary).as_bytes())
+            .map_err(|e| format!("{}: {e}", p.display()))?;
+    }
+    Ok(PlayResult {
+        summary,
+        interrupted,
+        rows,
+    })
+}
+
+fn draw_progress(t: f64, end: f64, wall: f64) {
+    let f = (t / end).clamp(0.0, 1.0);
+    let w = 30;
+    let n = (f * w as f64) as usize;
+    eprint!(
+        "\r[{}{}] {:>3.0}%  {:.0}/{:.0} s simulated  {:.0}× real time",
+        "#".repeat(n),
+        " ".repeat(w - n),
+        f * 100.0,
+        t,
+        end,
+        t / wall.max(1e-9)
+    );
+}

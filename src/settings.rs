@@ -1,0 +1,216 @@
+//! Live settings: the keys a script, the TUI or a recorder may change between steps. Each is
+//! a config key with the same meaning as in `config.toml` and `--set`.
+
+use crate::config::Config;
+use crate::physics::control::ControlMode;
+use crate::physics::convection::ConvectionModel;
+use serde::Deserialize;
+use toml::Value;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Setting {
+    AmbientT(f64),
+    AmbientRh(f64),
+    AmbientCo2(f64),
+    Fan(f64),
+    Heat(f64),
+    Ac(bool),
+    Recirc(bool),
+    Mode(ControlMode),
+    Setpoint(f64),
+    Convection(ConvectionModel),
+    HConst(f64),
+    Wind(f64),
+    Occupants(u32),
+    Sun(bool),
+}
+
+/// Every key that can change during a run.
+pub const LIVE_KEYS: [&str; 14] = [
+    "ambient.t_c",
+    "ambient.rh",
+    "ambient.co2_ppm",
+    "hvac.fan_kg_s",
+    "hvac.heat",
+    "hvac.ac",
+    "hvac.recirc",
+    "control.mode",
+    "control.setpoint_c",
+    "convection.model",
+    "convection.h_const_w_m2k",
+    "convection.wind_mps",
+    "occupants.count",
+    "sun.enabled",
+];
+
+fn num(key: &str, v: &Value) -> Result<f64, String> {
+    match v {
+        Value::Float(f) => Ok(*f),
+        Value::Integer(i) => Ok(*i as f64),
+        _ => Err(format!("`{key}` takes a number, not {v}")),
+    }
+}
+
+fn boolean(key: &str, v: &Value) -> Result<bool, String> {
+    v.as_bool()
+        .ok_or_else(|| format!("`{key}` takes true or false, not {v}"))
+}
+
+fn named<T: for<'de> Deserialize<'de>>(
+    key: &str,
+    v: &Value,
+    choices: &[&str],
+) -> Result<T, String> {
+    T::deserialize(v.clone())
+        .map_err(|_| format!("`{key}` takes one of {}, not {v}", choices.join(", ")))
+}
+
+impl Setting {
+    /// A setting from a key and a TOML value.
+    pub fn parse(key: &str, v: &Value) -> Result<Setting, String> {
+        Ok(match key {
+            "ambient.t_c" => Setting::AmbientT(num(key, v)?),
+            "ambient.rh" => Setting::AmbientRh(num(key, v)?),
+            "ambient.co2_ppm" => Setting::AmbientCo2(num(key, v)?),
+            "hvac.fan_kg_s" => Setting::Fan(num(key, v)?),
+            "hvac.heat" => Setting::Heat(num(key, v)?),
+            "hvac.ac" => Setting::Ac(boolean(key, v)?),
+            "hvac.recirc" => Setting::Recirc(boolean(key, v)?),
+            "control.mode" => Setting::Mode(named(key, v, &ControlMode::ALL.map(|m| m.name()))?),
+            "control.setpoint_c" => Setting::Setpoint(num(key, v)?),
+            "convection.model" => {
+                Setting::Convection(named(key, v, &ConvectionModel::ALL.map(|m| m.name()))?)
+            }
+            "convection.h_const_w_m2k" => Setting::HConst(num(key, v)?),
+            "convection.wind_mps" => Setting::Wind(num(key, v)?),
+            "occupants.count" => match v {
+                Value::Integer(i) if *i >= 0 => Setting::Occupants(*i as u32),
+                _ => return Err(format!("`{key}` takes a whole number, not {v}")),
+            },
+            "sun.enabled" => Setting::Sun(boolean(key, v)?),
+            _ => {
+                return Err(format!(
+                    "`{key}` cannot change during a run (set it in the config instead); live keys: {}",
+                    LIVE_KEYS.join(", ")
+                ));
+            }
+        })
+    }
+
+    pub fn key(&self) -> &'static str {
+        match self {
+            Setting::AmbientT(_) => "ambient.t_c",
+            Setting::AmbientRh(_) => "ambient.rh",
+            Setting::AmbientCo2(_) => "ambient.co2_ppm",
+            Setting::Fan(_) => "hvac.fan_kg_s",
+            Setting::Heat(_) => "hvac.heat",
+            Setting::Ac(_) => "hvac.ac",
+            Setting::Recirc(_) => "hvac.recirc",
+            Setting::Mode(_) => "control.mode",
+            Setting::Setpoint(_) => "control.setpoint_c",
+            Setting::Convection(_) => "convection.model",
+            Setting::HConst(_) => "convection.h_const_w_m2k",
+            Setting::Wind(_) => "convection.wind_mps",
+            Setting::Occupants(_) => "occupants.count",
+            Setting::Sun(_) => "sun.enabled",
+        }
+    }
+
+    /// The value as TOML text (what a recorder writes).
+    pub fn value_toml(&self) -> String {
+        match self {
+            Setting::AmbientT(x)
+            | Setting::AmbientRh(x)
+            | Setting::AmbientCo2(x)
+            | Setting::Fan(x)
+            | Setting::Heat(x)
+            | Setting::Setpoint(x)
+            | Setting::HConst(x)
+            | Setting::Wind(x) => Value::Float(*x).to_string(),
+            Setting::Ac(b) | Setting::Recirc(b) | Setting::Sun(b) => b.to_string(),
+            Setting::Mode(m) => format!("\"{}\"", m.name()),
+            Setting::Convection(m) => format!("\"{}\"", m.name()),
+            Setting::Occupants(n) => n.to_string(),
+        }
+    }
+
+    /// Write into a config and validate it; on error the config is left as it was.
+    pub fn apply(&self, cfg: &mut Config) -> Result<(), String> {
+        let before = cfg.clone();
+        match *self {
+            Setting::AmbientT(x) => cfg.ambient.t_c = x,
+            Setting::AmbientRh(x) => cfg.ambient.rh = x,
+            Setting::AmbientCo2(x) => cfg.ambient.co2_ppm = x,
+            Setting::Fan(x) => cfg.hvac.fan_kg_s = x,
+            Setting::Heat(x) => cfg.hvac.heat = x,
+            Setting::Ac(b) => cfg.hvac.ac = b,
+            Setting::Recirc(b) => cfg.hvac.recirc = b,
+            Setting::Mode(m) => cfg.control.mode = m,
+            Setting::Setpoint(x) => cfg.control.setpoint_c = x,
+            Setting::Convection(m) => cfg.convection.model = m,
+            Setting::HConst(x) => cfg.convection.h_const_w_m2k = x,
+            Setting::Wind(x) => cfg.convection.wind_mps = x,
+            Setting::Occupants(n) => cfg.occupants.count = n,
+            Setting::Sun(b) => cfg.sun.enabled = b,
+        }
+        cfg.validate().inspect_err(|_| *cfg = before)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_live_key_round_trips_through_its_text() {
+        let samples = [
+            ("ambient.t_c", "35.5"),
+            ("ambient.rh", "0.3"),
+            ("ambient.co2_ppm", "420"),
+            ("hvac.fan_kg_s", "0.1"),
+            ("hvac.heat", "0.25"),
+            ("hvac.ac", "false"),
+            ("hvac.recirc", "true"),
+            ("control.mode", "\"auto\""),
+            ("control.setpoint_c", "21"),
+            ("convection.model", "\"constant\""),
+            ("convection.h_const_w_m2k", "40"),
+            ("convection.wind_mps", "3"),
+            ("occupants.count", "4"),
+            ("sun.enabled", "false"),
+        ];
+        assert_eq!(samples.len(), LIVE_KEYS.len());
+        for (k, v) in samples {
+            let s = Setting::parse(k, &crate::config::parse_value(v)).unwrap();
+            assert_eq!(s.key(), k);
+            let again = Setting::parse(k, &crate::config::parse_value(&s.value_toml())).unwrap();
+            assert_eq!(s, again);
+            let mut c = Config::default();
+            s.apply(&mut c).unwrap();
+            assert_ne!(c, Config::default(), "{k} changed nothing");
+        }
+    }
+
+    #[test]
+    fn bad_values_leave_the_config_alone() {
+        let mut c = Config::default();
+        let e = Setting::Heat(2.0).apply(&mut c).unwrap_err();
+        assert!(e.contains("hvac.heat = 2"));
+        assert_eq!(c, Config::default());
+        assert!(
+            Setting::parse("cabin.volume_m3", &Value::Float(2.0))
+                .unwrap_err()
+                .contains("cannot change")
+        );
+        assert!(
+            Setting::parse("hvac.ac", &Value::Float(2.0))
+                .unwrap_err()
+                .contains("true or false")
+        );
+        assert!(
+            Setting::parse("control.mode", &Value::String("x".into()))
+                .unwrap_err()
+                .contains("manual")
+        );
+    }
+}
