@@ -78,6 +78,8 @@ pub struct Engine {
     last_sample: CycleSample,
     last_pose: Pose,
     last_t_s: f64,
+    /// Kinematics at the end of the last step: the start of the next.
+    next: Option<(f64, Kinematics, CycleSample, Pose)>,
     pub totals: Totals,
     initial_energy_j: f64,
 }
@@ -102,6 +104,7 @@ impl Engine {
             last_sample: CycleSample::default(),
             last_pose: Pose::default(),
             last_t_s: 0.0,
+            next: None,
             totals: Totals {
                 t_cabin_max_c: f64::NEG_INFINITY,
                 ..Default::default()
@@ -132,21 +135,32 @@ impl Engine {
         self.time_s() >= self.end_s
     }
 
-    fn kinematics(&mut self, t_s: f64) -> Kinematics {
+    /// Kinematics at `t_s`, sampled forward from the last hints.
+    fn sample_at(&mut self, t_s: f64) -> (Kinematics, CycleSample, Pose) {
         let s = self.cycle.sample(t_s, self.cycle_hint);
         self.cycle_hint = s.index;
         let pose = self.route.pose(&self.cycle, &s, t_s, &mut self.track_hint);
-        self.last_sample = s;
-        self.last_pose = pose;
-        self.last_t_s = t_s;
-        Kinematics {
+        let k = Kinematics {
             t_s,
             speed_mps: s.speed_mps,
             accel_mps2: s.accel_mps2,
             a_lat_mps2: pose.a_lat_mps2,
             grade: s.grade,
             yaw_rad: pose.yaw_rad,
-        }
+        };
+        (k, s, pose)
+    }
+
+    /// Kinematics at the start of a step at `t_s` (reusing the last step's end).
+    fn kinematics(&mut self, t_s: f64) -> Kinematics {
+        let (k, s, pose) = match self.next.take() {
+            Some((t, k, s, p)) if t == t_s => (k, s, p),
+            _ => self.sample_at(t_s),
+        };
+        self.last_sample = s;
+        self.last_pose = pose;
+        self.last_t_s = t_s;
+        k
     }
 
     /// Evaluate the fluxes at the current state without advancing (fills `signals()` before
@@ -155,7 +169,7 @@ impl Engine {
         let t = self.time_s();
         let k = self.kinematics(t);
         let mut probe = self.model.clone();
-        probe.step(self.dt_s, &k);
+        probe.step(self.dt_s, &k, &k);
         self.model.out = probe.out;
         self.model.out.stored_energy_j = self.model.stored_energy_j();
     }
@@ -167,8 +181,11 @@ impl Engine {
         }
         let t = self.steps as f64 * self.dt_s;
         let dt = self.dt_s.min(self.end_s - t);
-        let k = self.kinematics(t);
-        let o = *self.model.step(dt, &k);
+        let k0 = self.kinematics(t);
+        let t1 = ((self.steps + 1) as f64 * self.dt_s).min(self.end_s);
+        let (k1, s1, p1) = self.sample_at(t1);
+        self.next = Some((t1, k1, s1, p1));
+        let o = *self.model.step(dt, &k0, &k1);
         self.steps += 1;
         self.accumulate(&o, dt, t);
         if self.finished() {

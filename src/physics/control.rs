@@ -40,6 +40,9 @@ pub struct ControlParams {
     pub fan_max_kg_s: f64,
     /// Below this ambient temperature the automatic mode keeps the compressor off, °C.
     pub ac_lockout_c: f64,
+    /// Auto: recirculate (as a climate controller does for maximum cooling) when the ambient
+    /// is this much above the set-point, K; a negative value never does.
+    pub auto_recirc_above_k: f64,
     /// Pull-down time t_p of the ideal mode, s.
     pub pulldown_s: f64,
     /// Largest heating the ideal mode may ask for, W (cooling is bounded by the evaporator).
@@ -54,8 +57,9 @@ impl Default for ControlParams {
             kp_per_k: 0.3,
             ki_per_k_s: 0.01,
             fan_min_kg_s: 0.02,
-            fan_max_kg_s: 0.12,
+            fan_max_kg_s: 0.15,
             ac_lockout_c: 3.0,
+            auto_recirc_above_k: 8.0,
             pulldown_s: 600.0,
             ideal_heat_max_w: 6000.0,
         }
@@ -76,6 +80,12 @@ impl ControlParams {
             fan_hw_max,
         )?;
         r("control.ac_lockout_c", self.ac_lockout_c, -40.0, 40.0)?;
+        r(
+            "control.auto_recirc_above_k",
+            self.auto_recirc_above_k,
+            -1.0,
+            50.0,
+        )?;
         r("control.pulldown_s", self.pulldown_s, 1.0, 1e5)?;
         r("control.ideal_heat_max_w", self.ideal_heat_max_w, 0.0, 1e5)
     }
@@ -110,13 +120,15 @@ impl Pi {
 }
 
 /// Map a PI demand to loop commands: the fan scales with |demand|, heating opens the blend
-/// door, the compressor runs whenever the ambient is above the lock-out.
+/// door, the compressor runs whenever the ambient is above the lock-out, and the intake
+/// recirculates in hot weather (or when the dashboard asks for it).
 pub fn auto_commands(p: &ControlParams, demand: f64, t_amb_c: f64, recirc: bool) -> Commands {
+    let hot = p.auto_recirc_above_k >= 0.0 && t_amb_c > p.setpoint_c + p.auto_recirc_above_k;
     Commands {
         fan_kg_s: p.fan_min_kg_s + (p.fan_max_kg_s - p.fan_min_kg_s) * demand.abs(),
         blend: (-demand).clamp(0.0, 1.0),
         ac: t_amb_c > p.ac_lockout_c,
-        recirc,
+        recirc: recirc || hot,
     }
 }
 
@@ -155,6 +167,6 @@ mod tests {
         let c = auto_commands(&p, -0.5, 0.0, false);
         assert_eq!(c.blend, 0.5);
         assert!(!c.ac);
-        assert!((c.fan_kg_s - 0.07).abs() < 1e-12);
+        assert!((c.fan_kg_s - 0.085).abs() < 1e-12);
     }
 }

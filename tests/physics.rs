@@ -1,0 +1,404 @@
+//! Whole-model physics: steady states computed by hand, the MathWorks operating point,
+//! conservation over long runs, dt convergence, controllers and the EV heaters.
+
+use cabin::config::{Config, ConfigBuilder};
+use cabin::cycle::{self, Cycle};
+use cabin::engine::Engine;
+use cabin::physics::psychro;
+use cabin::settings::Setting;
+use std::path::Path;
+
+fn config(sets: &[&str]) -> Config {
+    let mut b = ConfigBuilder::new();
+    for s in sets {
+        b.set(s).unwrap();
+    }
+    b.build().unwrap()
+}
+
+fn parked(seconds: f64) -> Cycle {
+    Cycle::new("parked", vec![0.0, seconds], vec![0.0, 0.0])
+}
+
+fn run(cfg: Config, c: Cycle) -> Engine {
+    let mut e = Engine::new(cfg, c).unwrap();
+    while !e.finished() {
+        e.advance();
+    }
+    e
+}
+
+/// No sources at all (EV, no sun, nobody aboard, HVAC off): a hot cabin relaxes to ambient.
+#[test]
+fn cabin_relaxes_to_ambient_without_sources() {
+    let cfg = config(&[
+        "vehicle.powertrain=ev",
+        "sun.enabled=false",
+        "occupants.count=0",
+        "hvac.fan_kg_s=0",
+        "hvac.ac=false",
+        "cabin.t_init_c=50",
+        "sim.dt_s=0.5",
+    ]);
+    let e = run(cfg, parked(60_000.0));
+    let s = e.summary(0.0);
+    assert!(
+        (s.t_cabin_final_c - 30.0).abs() < 0.01,
+        "{}",
+        s.t_cabin_final_c
+    );
+    let w_amb = psychro::w_from_rh(30.0, 0.5, psychro::P_STD_PA);
+    assert!((e.model.state.w_cabin - w_amb).abs() < 1e-9);
+    assert!((s.co2_final_ppm - 400.0).abs() < 1e-6);
+    for t in e.model.state.t_surf_c {
+        assert!((t - 30.0).abs() < 0.01);
+    }
+}
+
+/// A known heat input (five people, no moisture) against the envelope's steady U·A and the
+/// leakage: T = T_amb + Q / (Σ U A + ṁ_inf c_p).
+#[test]
+fn known_heat_gives_the_hand_computed_steady_state() {
+    let cfg = config(&[
+        "vehicle.powertrain=ev",
+        "sun.enabled=false",
+        "occupants.count=5",
+        "occupants.moisture_g_s=0",
+        "hvac.fan_kg_s=0",
+        "hvac.ac=false",
+        "convection.model=constant",
+        "sim.dt_s=0.5",
+    ]);
+    // By hand: U = 1 / (1/h_o + L/k + 1/h_i) per surface.
+    let (h_o, h_i) = (20.0, 8.0);
+    let s = &cfg.surfaces;
+    let ua: f64 = [
+        &s.roof,
+        &s.windshield,
+        &s.rear_glass,
+        &s.side_glass,
+        &s.doors,
+        &s.floor,
+    ]
+    .iter()
+    .map(|p| p.area_m2 / (1.0 / h_o + p.thickness_m / p.k_w_mk + 1.0 / h_i))
+    .sum();
+    let a_du = 0.202 * 70f64.powf(0.425) * 1.75f64.powf(0.725);
+    let q = a_du * (85.0 + 4.0 * 55.0);
+    let w = psychro::w_from_rh(30.0, 0.5, psychro::P_STD_PA);
+    let m_inf = cfg.ventilation.infiltration_min_kg_s;
+    let want = 30.0 + q / (ua + m_inf * psychro::cp_moist(w));
+    let e = run(cfg, parked(80_000.0));
+    let got = e.summary(0.0).t_cabin_final_c;
+    assert!(
+        (got - want).abs() < 0.01,
+        "got {got}, want {want} (UA {ua:.2} W/K, Q {q:.1} W)"
+    );
+    assert!(
+        got - 30.0 > 5.0,
+        "the case must be a real test: ΔT {}",
+        got - 30.0
+    );
+}
+
+/// The MathWorks example's values (physics.md §5): fresh air at 30 °C / 50 %, AC on, one
+/// occupant of 70 W and 0.04 g/s, no sun: the cabin settles near 19 °C with ≈ 2.8 kW at the
+/// evaporator and ≈ 0.5 g/s of condensate.
+#[test]
+fn mathworks_operating_point() {
+    // The example's 70 W is sensible heat with the moisture on top; cabin's metabolic load is
+    // the total, so add the vapour's enthalpy (at ≈ 19 °C).
+    let total_w = 70.0 + 0.04e-3 * psychro::h_vapour_j_kg(19.0);
+    let met = total_w / (0.202 * 70f64.powf(0.425) * 1.75f64.powf(0.725));
+    let mut b = ConfigBuilder::new();
+    b.file_text(
+        "mathworks.toml",
+        &format!(
+            r#"
+[sun]
+enabled = false
+[vehicle]
+powertrain = "ev"
+[convection]
+model = "constant"
+h_const_w_m2k = 40.0
+[cabin]
+h_in_w_m2k = 40.0
+[occupants]
+met_driver_w_m2 = {met}
+[ventilation]
+leak_cp = 0.0
+infiltration_min_kg_s = 0.0
+[surfaces.windshield]
+area_m2 = 3.5
+[surfaces.rear_glass]
+area_m2 = 0.0
+[surfaces.side_glass]
+area_m2 = 0.0
+[surfaces.floor]
+area_m2 = 0.0
+[sim]
+dt_s = 0.5
+"#
+        ),
+    )
+    .unwrap();
+    let cfg = b.build().unwrap();
+    let e = run(cfg, parked(30_000.0));
+    let sig = e.signals();
+    let t = sig.t_cabin_c;
+    assert!((t - 19.0).abs() < 1.0, "cabin {t} °C");
+    assert!(
+        (sig.out.q_evap_w - 2800.0).abs() < 300.0,
+        "evaporator {} W",
+        sig.out.q_evap_w
+    );
+    assert!(
+        (sig.out.condensate_kg_s * 1e3 - 0.5).abs() < 0.06,
+        "{} g/s",
+        sig.out.condensate_kg_s * 1e3
+    );
+    // At steady state the loads sum to zero.
+    assert!(sig.out.q_tot_w.abs() < 0.5, "{}", sig.out.q_tot_w);
+}
+
+/// Energy, water and CO₂ close every step on a long run through every mode and powertrain.
+#[test]
+fn conservation_on_long_runs() {
+    for pt in ["ice", "ev"] {
+        let cfg = config(&[
+            &format!("vehicle.powertrain={pt}"),
+            "occupants.count=3",
+            "cabin.t_init_c=55",
+        ]);
+        let c = cycle::load("udds", Path::new(".")).unwrap().repeated(3);
+        let mut e = Engine::new(cfg, c).unwrap();
+        let changes = [
+            (600.0, Setting::Recirc(true)),
+            (900.0, Setting::Fan(0.12)),
+            (
+                1200.0,
+                Setting::Mode(cabin::physics::control::ControlMode::Auto),
+            ),
+            (1800.0, Setting::AmbientT(5.0)),
+            (2100.0, Setting::Heat(0.7)),
+            (
+                2400.0,
+                Setting::Mode(cabin::physics::control::ControlMode::Ideal),
+            ),
+            (3000.0, Setting::Ac(false)),
+            (
+                3300.0,
+                Setting::Mode(cabin::physics::control::ControlMode::Manual),
+            ),
+        ];
+        let mut k = 0;
+        let mut stored_max: f64 = 0.0;
+        while !e.finished() {
+            if k < changes.len() && e.time_s() >= changes[k].0 {
+                e.apply(&changes[k].1).unwrap();
+                k += 1;
+            }
+            e.advance();
+            stored_max = stored_max.max(e.model.stored_energy_j().abs());
+        }
+        let s = e.summary(0.0);
+        let t = &e.totals;
+        assert!(
+            s.residual_energy_rel < 1e-12,
+            "{pt}: {}",
+            s.residual_energy_rel
+        );
+        assert!(
+            t.residual_energy_max_j < 1e-12 * stored_max * 10.0,
+            "{pt}: {} J",
+            t.residual_energy_max_j
+        );
+        let water_stored = e.model.cabin_dry_air_kg() * e.model.state.w_cabin;
+        assert!(
+            t.residual_water_kg.abs() < 1e-12 * water_stored * 1e3,
+            "{pt}: {}",
+            t.residual_water_kg
+        );
+        assert!(
+            t.residual_co2_kg.abs() < 1e-15,
+            "{pt}: {}",
+            t.residual_co2_kg
+        );
+        assert!(
+            s.condensate_g > 10.0,
+            "{pt}: the coil ran wet: {}",
+            s.condensate_g
+        );
+        assert!(
+            s.e_heater_kj > 10.0,
+            "{pt}: the heater ran: {}",
+            s.e_heater_kj
+        );
+    }
+}
+
+/// The nine loads sum to the cabin's (air + interior) energy change.
+#[test]
+fn loads_sum_to_the_cabin_energy_change() {
+    let cfg = config(&["occupants.count=2", "cabin.t_init_c=45"]);
+    let e0 = Engine::new(cfg.clone(), cycle::load("us06", Path::new(".")).unwrap()).unwrap();
+    let cabin_energy = |e: &Engine| {
+        let m = &e.model;
+        m.cabin_dry_air_kg() * m.state.h_cabin_j_kg
+            + m.cfg.cabin.interior_mass_kg * m.cfg.cabin.interior_cp_j_kgk * m.state.t_mass_c
+    };
+    let before = cabin_energy(&e0);
+    let e = run(cfg, cycle::load("us06", Path::new(".")).unwrap());
+    let s = e.summary(0.0);
+    let parts = s.q_met_kj
+        + s.q_dir_kj
+        + s.q_dif_kj
+        + s.q_ref_kj
+        + s.q_amb_kj
+        + s.q_exh_kj
+        + s.q_eng_kj
+        + s.q_ven_kj
+        + s.q_hvac_kj;
+    assert!((parts - s.q_tot_kj).abs() < 1e-9 * s.q_tot_kj.abs().max(1.0));
+    let change_kj = (cabin_energy(&e) - before) / 1e3;
+    assert!(
+        (change_kj - s.q_tot_kj).abs() < 1e-6,
+        "{change_kj} vs {}",
+        s.q_tot_kj
+    );
+    assert!(s.q_dir_kj > 0.0 && s.q_hvac_kj < 0.0 && s.q_amb_kj > 0.0);
+}
+
+/// Halving dt moves the cabin temperature by less than 0.01 K.
+#[test]
+fn dt_convergence() {
+    let trace = |dt: f64, mode: &str| {
+        let cfg = config(&[
+            &format!("sim.dt_s={dt}"),
+            &format!("control.mode={mode}"),
+            "cabin.t_init_c=50",
+        ]);
+        let mut e =
+            Engine::new(cfg, cycle::load("lap", Path::new(".")).unwrap().repeated(3)).unwrap();
+        let mut out = Vec::new();
+        let every = (1.0 / dt).round() as u64;
+        while !e.finished() {
+            e.advance();
+            if e.steps().is_multiple_of(every) {
+                out.push(e.model.t_cabin_c());
+            }
+        }
+        out
+    };
+    for mode in ["manual", "auto"] {
+        let a = trace(0.1, mode);
+        let b = trace(0.05, mode);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 0.01, "{mode}: {worst} K");
+    }
+}
+
+/// The ideal mode is the thesis's pull-down load: with an interior that follows the air (the
+/// thesis's single lump) the cabin follows T_comf + (T_0 − T_comf) e^(−t/t_c),
+/// t_c = t_p / ln|T_0 − T_comf| = 168.8 s for 60 → 25 °C in 600 s.
+#[test]
+fn ideal_pulldown() {
+    let cfg = config(&[
+        "control.mode=ideal",
+        "control.setpoint_c=25",
+        "cabin.t_init_c=60",
+        "hvac.evap_q_max_w=30000",
+        "cabin.interior_mass_kg=0.5",
+        "cabin.interior_area_m2=50",
+        // Transmitted sun would heat the small interior above the air: no single lump.
+        "sun.enabled=false",
+    ]);
+    let mut e = Engine::new(cfg, parked(900.0)).unwrap();
+    let tc = 600.0 / (60.0f64 - 25.0).ln();
+    assert!((tc - 168.8).abs() < 0.05);
+    let mut peak: f64 = 0.0;
+    for t_check in [0.5 * tc, tc, 2.0 * tc, 3.0 * tc] {
+        while e.time_s() < t_check - 1e-9 {
+            e.advance();
+            peak = peak.max(e.signals().out.q_evap_w);
+        }
+        let want = 25.0 + 35.0 * (-e.time_s() / tc).exp();
+        let got = e.model.t_cabin_c();
+        assert!((got - want).abs() < 0.1, "t {}: {got} vs {want}", e.time_s());
+    }
+    // The capacity it needed at the start: about C·35 K / t_c plus the other loads.
+    let c = e.model.cabin_capacity_j_k();
+    assert!(peak > c * 35.0 / tc, "{peak} W");
+    let s = e.summary(0.0);
+    assert!(s.e_evap_kj > 0.0 && s.e_compressor_kj > 0.0 && s.condensate_g == 0.0);
+}
+
+/// The automatic mode holds its set-point when the hardware can: cooling a hot-soaked cabin
+/// on an aggressive cycle, and heating an EV in the cold.
+#[test]
+fn auto_mode_holds_the_setpoint() {
+    let us06 = || cycle::load("us06", Path::new(".")).unwrap().repeated(2);
+    let cool = run(config(&["control.mode=auto", "cabin.t_init_c=45", "sun.enabled=false"]), us06());
+    let s = cool.summary(0.0);
+    assert!((s.t_cabin_final_c - 22.0).abs() < 0.3, "cooling: {}", s.t_cabin_final_c);
+    assert!(s.time_to_comfort_s.unwrap() < 600.0, "{:?}", s.time_to_comfort_s);
+    let heat = run(
+        config(&["control.mode=auto", "vehicle.powertrain=ev", "ambient.t_c=-5", "ambient.rh=0.7"]),
+        us06(),
+    );
+    let s = heat.summary(0.0);
+    assert!((s.t_cabin_final_c - 22.0).abs() < 0.3, "heating: {}", s.t_cabin_final_c);
+    assert!(s.e_heater_kj > 0.0 && s.e_evap_kj == 0.0);
+}
+
+/// In freezing weather a PTC-heated EV loses more range than a heat-pump one, by the COP.
+#[test]
+fn ev_heaters_in_the_cold() {
+    let run_ev = |heater: &str| {
+        let cfg = config(&[
+            "vehicle.powertrain=ev",
+            &format!("ev.heater={heater}"),
+            "ambient.t_c=-10",
+            "ambient.rh=0.6",
+            "control.mode=auto",
+            "sun.enabled=false",
+        ]);
+        run(cfg, cycle::load("udds", Path::new(".")).unwrap()).summary(0.0)
+    };
+    let ptc = run_ev("ptc");
+    let hp = run_ev("heat_pump");
+    assert!(ptc.e_heater_kj > 1000.0, "{}", ptc.e_heater_kj);
+    assert!((ptc.e_heater_elec_kj - ptc.e_heater_kj).abs() < 1e-6);
+    assert!((hp.e_heater_elec_kj - hp.e_heater_kj / 1.8).abs() < 1e-6 * hp.e_heater_kj);
+    assert!(ptc.ev_range_penalty_pct.unwrap() > hp.ev_range_penalty_pct.unwrap() + 5.0);
+    assert!(ptc.fuel_hvac_l.is_none());
+}
+
+/// The sun moves across the car as it turns: the windshield takes more beam facing the sun.
+#[test]
+fn surfaces_follow_the_heading() {
+    // 14:00 in Phoenix in July: the sun is to the south-west (bearing ≈ 250°).
+    let q_dir = |heading_deg: f64| {
+        // Only the windshield lets the sun in.
+        let cfg = config(&[
+            &format!("route.heading_deg={heading_deg}"),
+            "surfaces.rear_glass.transmissivity=0",
+            "surfaces.side_glass.transmissivity=0",
+        ]);
+        Engine::new(cfg, parked(10.0))
+            .unwrap()
+            .signals()
+            .out
+            .q_dir_w
+    };
+    // Heading is CCW from east: −160° points to bearing 250°.
+    let toward = q_dir(-160.0);
+    let away = q_dir(20.0);
+    // Windshield tilt 30°, sun ≈ 60° high: cos θ ≈ 1.0 facing it, ≈ 0.5 facing away.
+    assert!(toward > 1.6 * away, "toward {toward} W, away {away} W");
+}
