@@ -116,6 +116,13 @@ pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> 
     let mut next_event = 0usize;
     let mut interrupted = false;
     let progress = opts.progress && std::io::stderr().is_terminal() && engine.end_s() / dt > 2e5;
+    if let Some(p) = opts.pace
+        && !(p.is_finite() && p > 0.0)
+    {
+        return Err(format!(
+            "--pace {p} must be a positive number of simulated seconds per second"
+        ));
+    }
     let mut last_progress = Instant::now();
     let script_name = opts
         .script
@@ -142,7 +149,7 @@ pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> 
                 next_row += 1;
             }
         }
-        if engine.steps() & 0xFFF == 0 {
+        if engine.steps() & 0x3F == 0 {
             if stop.load(Ordering::Relaxed) {
                 interrupted = true;
                 break;
@@ -161,13 +168,6 @@ pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> 
                     engine.end_s(),
                     start.elapsed().as_secs_f64(),
                 );
-            }
-        }
-        if opts.pace.is_some() && engine.steps() & 0xFFF != 0 && engine.steps() % 8 == 0 {
-            let due = Duration::from_secs_f64(engine.time_s() / opts.pace.unwrap_or(1.0));
-            let el = start.elapsed();
-            if due > el {
-                std::thread::sleep(due - el);
             }
         }
     }

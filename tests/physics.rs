@@ -329,7 +329,11 @@ fn ideal_pulldown() {
         }
         let want = 25.0 + 35.0 * (-e.time_s() / tc).exp();
         let got = e.model.t_cabin_c();
-        assert!((got - want).abs() < 0.1, "t {}: {got} vs {want}", e.time_s());
+        assert!(
+            (got - want).abs() < 0.1,
+            "t {}: {got} vs {want}",
+            e.time_s()
+        );
     }
     // The capacity it needed at the start: about C·35 K / t_c plus the other loads.
     let c = e.model.cabin_capacity_j_k();
@@ -343,16 +347,40 @@ fn ideal_pulldown() {
 #[test]
 fn auto_mode_holds_the_setpoint() {
     let us06 = || cycle::load("us06", Path::new(".")).unwrap().repeated(2);
-    let cool = run(config(&["control.mode=auto", "cabin.t_init_c=45", "sun.enabled=false"]), us06());
+    let cool = run(
+        config(&[
+            "control.mode=auto",
+            "cabin.t_init_c=45",
+            "sun.enabled=false",
+        ]),
+        us06(),
+    );
     let s = cool.summary(0.0);
-    assert!((s.t_cabin_final_c - 22.0).abs() < 0.3, "cooling: {}", s.t_cabin_final_c);
-    assert!(s.time_to_comfort_s.unwrap() < 600.0, "{:?}", s.time_to_comfort_s);
+    assert!(
+        (s.t_cabin_final_c - 22.0).abs() < 0.3,
+        "cooling: {}",
+        s.t_cabin_final_c
+    );
+    assert!(
+        s.time_to_comfort_s.unwrap() < 600.0,
+        "{:?}",
+        s.time_to_comfort_s
+    );
     let heat = run(
-        config(&["control.mode=auto", "vehicle.powertrain=ev", "ambient.t_c=-5", "ambient.rh=0.7"]),
+        config(&[
+            "control.mode=auto",
+            "vehicle.powertrain=ev",
+            "ambient.t_c=-5",
+            "ambient.rh=0.7",
+        ]),
         us06(),
     );
     let s = heat.summary(0.0);
-    assert!((s.t_cabin_final_c - 22.0).abs() < 0.3, "heating: {}", s.t_cabin_final_c);
+    assert!(
+        (s.t_cabin_final_c - 22.0).abs() < 0.3,
+        "heating: {}",
+        s.t_cabin_final_c
+    );
     assert!(s.e_heater_kj > 0.0 && s.e_evap_kj == 0.0);
 }
 

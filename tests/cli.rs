@@ -1,0 +1,469 @@
+//! The real binary: play's outputs, determinism, scripts, cycles listing, and every kind of
+//! bad input answered with a clear message (file, line, field) and no panic.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn cabin(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cabin"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cabin-cli-{name}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A failure with a message, not a panic.
+fn fails_with(o: &Output, parts: &[&str]) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "exit code, stderr: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for p in parts {
+        assert!(e.contains(p), "`{p}` not in: {e}");
+    }
+}
+
+const REQUIRED: [&str; 31] = [
+    "time_s",
+    "speed_mps",
+    "distance_m",
+    "x_m",
+    "y_m",
+    "heading_deg",
+    "rpm",
+    "t_amb_c",
+    "t_cabin_c",
+    "rh_cabin",
+    "w_cabin_kg_kg",
+    "co2_ppm",
+    "t_vent_c",
+    "rh_vent",
+    "h_out_w_m2k",
+    "fan_kg_s",
+    "q_met_w",
+    "q_dir_w",
+    "q_dif_w",
+    "q_ref_w",
+    "q_amb_w",
+    "q_exh_w",
+    "q_eng_w",
+    "q_ven_w",
+    "q_hvac_w",
+    "q_tot_w",
+    "q_evap_w",
+    "condensate_g_s",
+    "p_compressor_w",
+    "p_blower_w",
+    "p_heater_w",
+];
+
+#[test]
+fn play_writes_trace_and_summary() {
+    let d = tmp("play");
+    let o = cabin(
+        &d,
+        &[
+            "play",
+            "--cycle",
+            "us06",
+            "--set",
+            "ambient.t_c=35",
+            "--out",
+            "t.csv",
+            "--summary",
+            "s.json",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("fuel for hvac") && table.contains("L/100 km"),
+        "{table}"
+    );
+    let csv = fs::read_to_string(d.join("t.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for c in REQUIRED {
+        assert!(header.contains(&c), "missing column {c}");
+    }
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // 1 Hz over 600 s: rows at 0, 1, …, 600.
+    assert_eq!(rows.len(), 601);
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    assert_eq!(rows[600][col("time_s")], 600.0);
+    // The distance column ends at the cycle's distance (EPA: 12.89 km).
+    assert!((rows[600][col("distance_m")] / 1e3 - 12.89).abs() < 0.01);
+    // Loads add up in every row.
+    for r in &rows {
+        let sum: f64 = [
+            "q_met_w", "q_dir_w", "q_dif_w", "q_ref_w", "q_amb_w", "q_exh_w", "q_eng_w", "q_ven_w",
+            "q_hvac_w",
+        ]
+        .iter()
+        .map(|c| r[col(c)])
+        .sum();
+        assert!(
+            (sum - r[col("q_tot_w")]).abs() < 0.05,
+            "{sum} vs {}",
+            r[col("q_tot_w")]
+        );
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+    for k in [
+        "cycle",
+        "duration_s",
+        "distance_m",
+        "steps",
+        "wall_s",
+        "t_cabin_final_c",
+        "q_met_kj",
+        "q_hvac_kj",
+        "e_evap_kj",
+        "e_compressor_kj",
+        "e_blower_kj",
+        "e_heater_kj",
+        "fuel_hvac_l",
+        "fuel_hvac_l_per_100km",
+        "residual_energy_j",
+        "residual_water_g",
+        "residual_co2_g",
+    ] {
+        assert!(s.get(k).is_some(), "summary lacks {k}");
+    }
+    assert_eq!(s["steps"], 6000);
+    assert_eq!(s["cycle"], "us06");
+    // US06 at 35 °C with AC on: a few tenths of a litre per 100 km to about 1 (mid-size sedan).
+    let l100 = s["fuel_hvac_l_per_100km"].as_f64().unwrap();
+    assert!(l100 > 0.2 && l100 < 1.2, "{l100}");
+    // The final CSV row and the summary agree.
+    let t_final = s["t_cabin_final_c"].as_f64().unwrap();
+    assert!((rows[600][col("t_cabin_c")] - t_final).abs() < 1e-3);
+    // An EV run reports range instead of fuel.
+    let o = cabin(
+        &d,
+        &[
+            "play",
+            "--cycle",
+            "us06",
+            "--set",
+            "vehicle.powertrain=ev",
+            "--summary",
+            "ev.json",
+            "-q",
+        ],
+    );
+    assert!(o.status.success());
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("ev.json")).unwrap()).unwrap();
+    assert!(s.get("fuel_hvac_l").is_none() && s["ev_range_penalty_pct"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn same_inputs_same_bytes() {
+    let d = tmp("det");
+    for n in ["a", "b"] {
+        let o = cabin(
+            &d,
+            &[
+                "play",
+                "--cycle",
+                "lap",
+                "--set",
+                "control.mode=auto",
+                "--out",
+                &format!("{n}.csv"),
+                "--summary",
+                &format!("{n}.json"),
+                "--rate",
+                "10",
+                "-q",
+            ],
+        );
+        assert!(o.status.success());
+    }
+    assert_eq!(
+        fs::read(d.join("a.csv")).unwrap(),
+        fs::read(d.join("b.csv")).unwrap()
+    );
+    let strip = |n: &str| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(d.join(n)).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("wall_s");
+        v
+    };
+    assert_eq!(strip("a.json"), strip("b.json"));
+}
+
+#[test]
+fn scripts_change_settings_at_their_times() {
+    let d = tmp("script");
+    fs::write(
+        d.join("s.toml"),
+        "[[at]]\ntime_s = 20\nhvac.recirc = true\n\n[[at]]\ntime_s = 50\nhvac.fan_kg_s = 0.1\n",
+    )
+    .unwrap();
+    let o = cabin(
+        &d,
+        &[
+            "play", "--cycle", "lap", "--script", "s.toml", "--out", "t.csv", "-q",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = fs::read_to_string(d.join("t.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let (fan, rec) = (
+        header.iter().position(|h| *h == "fan_kg_s").unwrap(),
+        header.iter().position(|h| *h == "recirc_frac").unwrap(),
+    );
+    assert_eq!(rows[19][rec], 0.0);
+    assert!(rows[25][rec] > 0.85);
+    assert!((rows[49][fan] - 0.06).abs() < 1e-9);
+    assert!((rows[60][fan] - 0.1).abs() < 1e-4);
+    // A bad script stops before the run and names its line.
+    fs::write(d.join("bad.toml"), "[[at]]\ntime_s = 20\nhvac.heat = 4\n").unwrap();
+    let o = cabin(
+        &d,
+        &[
+            "play", "--cycle", "lap", "--script", "bad.toml", "--out", "x.csv",
+        ],
+    );
+    fails_with(&o, &["bad.toml", "line 3", "hvac.heat = 4"]);
+    fs::write(
+        d.join("bad2.toml"),
+        "[[at]]\ntime_s = 20\ncabin.volume_m3 = 4\n",
+    )
+    .unwrap();
+    fails_with(
+        &cabin(&d, &["play", "--script", "bad2.toml"]),
+        &["bad2.toml", "line 3", "cannot change"],
+    );
+}
+
+#[test]
+fn cycles_lists_shipped_and_user_cycles() {
+    let d = tmp("cycles");
+    fs::create_dir_all(d.join("cycles")).unwrap();
+    // A user drops an EPA-format schedule (seconds, mph) into cycles/.
+    let mut sc = String::from(
+        "EPA SC03 Driving Schedule (test excerpt)\nTest Time, secs\tTarget Speed, mph\n",
+    );
+    for i in 0..=100 {
+        let mph = if i < 50 {
+            i as f64 * 0.5
+        } else {
+            (100 - i) as f64 * 0.5
+        };
+        sc.push_str(&format!("{i}\t{mph:.1}\n"));
+    }
+    fs::write(d.join("cycles/sc03.txt"), sc).unwrap();
+    let o = cabin(&d, &["cycles", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let arr = v.as_array().unwrap();
+    let names: Vec<&str> = arr.iter().map(|c| c["name"].as_str().unwrap()).collect();
+    for n in [
+        "udds",
+        "ftp75",
+        "us06",
+        "hwfet",
+        "wltc3b",
+        "artemis_urban",
+        "nedc",
+        "lap",
+        "sc03",
+    ] {
+        assert!(names.contains(&n), "{n} not listed: {names:?}");
+    }
+    for c in arr {
+        for k in [
+            "duration_s",
+            "distance_m",
+            "max_speed_mps",
+            "mean_speed_mps",
+        ] {
+            assert!(c[k].as_f64().unwrap() > 0.0, "{k} of {}", c["name"]);
+        }
+    }
+    let sc = arr.iter().find(|c| c["name"] == "sc03").unwrap();
+    assert_eq!(sc["duration_s"], 100.0);
+    assert!((sc["max_speed_mps"].as_f64().unwrap() - 25.0 * 0.44704).abs() < 1e-9);
+    let table = cabin(&d, &["cycles"]);
+    assert!(String::from_utf8_lossy(&table.stdout).contains("wltc3b"));
+    let o = cabin(
+        &d,
+        &["play", "--cycle", "sc03", "-q", "--summary", "s.json"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn bad_cycle_input_is_reported_not_panicked() {
+    let d = tmp("badcycle");
+    let cases: [(&str, &str, &[&str]); 8] = [
+        (
+            "dup.csv",
+            "time_s,speed_mps\n0,0\n1,2\n1,3\n",
+            &["dup.csv", "line 4", "time_s", "duplicate"],
+        ),
+        (
+            "back.csv",
+            "time_s,speed_mps\n0,0\n2,2\n1,3\n",
+            &["back.csv", "line 4", "backwards"],
+        ),
+        (
+            "neg.csv",
+            "time_s,speed_mps\n0,0\n1,-2\n",
+            &["neg.csv", "line 3", "speed_mps", "negative"],
+        ),
+        (
+            "nan.csv",
+            "time_s,speed_mps\n0,0\n1,nan\n",
+            &["nan.csv", "line 3", "finite"],
+        ),
+        (
+            "cols.csv",
+            "time_s,grade\n0,0\n1,0\n",
+            &["cols.csv", "line 1", "no speed column"],
+        ),
+        (
+            "unit.csv",
+            "time_s,speed [knots]\n0,0\n1,1\n",
+            &["unit.csv", "line 1", "unknown unit `knots`"],
+        ),
+        ("empty.csv", "", &["empty.csv", "empty file"]),
+        (
+            "short.csv",
+            "time_s,speed_mps\n0,0\n1\n",
+            &["short.csv", "line 3", "missing field"],
+        ),
+    ];
+    for (name, text, parts) in cases {
+        fs::write(d.join(name), text).unwrap();
+        fails_with(&cabin(&d, &["play", "--cycle", name]), parts);
+    }
+    // BOM and CRLF are read.
+    fs::write(
+        d.join("bom.csv"),
+        "\u{feff}time_s,speed_kmh\r\n0,0\r\n10,36\r\n20,0\r\n",
+    )
+    .unwrap();
+    let o = cabin(
+        &d,
+        &["play", "--cycle", "bom.csv", "-q", "--summary", "b.json"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("b.json")).unwrap()).unwrap();
+    assert!((s["distance_m"].as_f64().unwrap() - 100.0).abs() < 1e-9);
+    fails_with(
+        &cabin(&d, &["play", "--cycle", "nosuch"]),
+        &["unknown cycle `nosuch`", "udds"],
+    );
+    fails_with(
+        &cabin(&d, &["play", "--cycle", "./missing.csv"]),
+        &["missing.csv"],
+    );
+}
+
+#[test]
+fn ten_million_rows_get_a_clear_error() {
+    let d = tmp("huge");
+    let p = d.join("huge.csv");
+    {
+        use std::io::Write;
+        let mut f = std::io::BufWriter::new(fs::File::create(&p).unwrap());
+        f.write_all(b"time_s,speed_mps\n").unwrap();
+        let mut b = itoa::Buffer::new();
+        for i in 0..10_000_000u32 {
+            f.write_all(b.format(i).as_bytes()).unwrap();
+            f.write_all(b",1\n").unwrap();
+        }
+    }
+    fails_with(
+        &cabin(&d, &["play", "--cycle", "huge.csv"]),
+        &["huge.csv", "line 2000002", "too many rows"],
+    );
+    let _ = fs::remove_file(&p);
+}
+
+#[test]
+fn bad_config_is_reported_with_file_line_and_key() {
+    let d = tmp("badcfg");
+    fs::write(d.join("c.toml"), "[hvac]\nfan_kg_s = 0.1\nfan_kgs = 0.2\n").unwrap();
+    fails_with(
+        &cabin(&d, &["play", "--config", "c.toml"]),
+        &["c.toml", "line 3", "hvac.fan_kgs", "fan_kg_s"],
+    );
+    fs::write(d.join("r.toml"), "[ambient]\nrh = 1.5\n").unwrap();
+    fails_with(
+        &cabin(&d, &["play", "--config", "r.toml"]),
+        &["r.toml", "line 2", "ambient.rh = 1.5"],
+    );
+    fails_with(
+        &cabin(&d, &["play", "--set", "control.mode=turbo"]),
+        &["control.mode", "turbo"],
+    );
+    fails_with(
+        &cabin(&d, &["play", "--set", "sim.dt_s=0"]),
+        &["sim.dt_s = 0"],
+    );
+    fails_with(&cabin(&d, &["play", "--rate", "0"]), &["--rate"]);
+    fails_with(
+        &cabin(&d, &["play", "--config", "nope.toml"]),
+        &["nope.toml"],
+    );
+}
+
+#[test]
+fn ctrl_c_flushes_what_ran() {
+    let d = tmp("sigint");
+    let child = Command::new(env!("CARGO_BIN_EXE_cabin"))
+        .current_dir(&d)
+        .args([
+            "play",
+            "--cycle",
+            "udds",
+            "--pace",
+            "200",
+            "--out",
+            "t.csv",
+            "--summary",
+            "s.json",
+            "-q",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
+    let csv = fs::read_to_string(d.join("t.csv")).unwrap();
+    assert!(csv.ends_with('\n'));
+    let n = csv.lines().count();
+    assert!(n > 50 && n < 1370, "{n} lines");
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+    let dur = s["duration_s"].as_f64().unwrap();
+    assert!(dur > 50.0 && dur < 1369.0, "{dur}");
+}
