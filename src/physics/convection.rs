@@ -79,22 +79,26 @@ impl Default for ConvectionParams {
 impl ConvectionParams {
     /// Outside convection coefficient for an air speed over the body, W/(m² K).
     pub fn h_out(&self, air_speed_mps: f64) -> f64 {
+        self.h_out_pr3(air_speed_mps, self.prandtl.cbrt())
+    }
+
+    /// [`h_out`](Self::h_out) with Pr^⅓ given (it is constant for a run).
+    pub fn h_out_pr3(&self, air_speed_mps: f64, pr3: f64) -> f64 {
         let v = air_speed_mps.abs();
         match self.model {
             ConvectionModel::Constant => self.h_const_w_m2k,
             ConvectionModel::Fayazbakhsh => 0.6 + 6.64 * v.sqrt(),
-            ConvectionModel::FlatPlateThesis => {
-                self.flat_plate(v, 0.332).max(self.h_floor_thesis_w_m2k)
-            }
-            ConvectionModel::FlatPlate => self.flat_plate(v, 0.664).max(self.h_natural_w_m2k),
+            ConvectionModel::FlatPlateThesis => self
+                .flat_plate(v, 0.332, pr3)
+                .max(self.h_floor_thesis_w_m2k),
+            ConvectionModel::FlatPlate => self.flat_plate(v, 0.664, pr3).max(self.h_natural_w_m2k),
         }
     }
 
     /// Nu k / L with laminar coefficient `c_lam` (0.332 local, 0.664 average) below the
     /// transition and the mixed laminar–turbulent average above.
-    fn flat_plate(&self, v: f64, c_lam: f64) -> f64 {
+    fn flat_plate(&self, v: f64, c_lam: f64, pr3: f64) -> f64 {
         let re = v * self.length_m / self.nu_m2_s;
-        let pr3 = self.prandtl.cbrt();
         let nu = if re < self.re_crit {
             c_lam * re.sqrt() * pr3
         } else {

@@ -118,7 +118,7 @@ struct Derived {
     p_pa: f64,
     amb: Air,
     c_amb: f64,
-    rho_amb: f64,
+
     m_da_kg: f64,
     c_mass_j_k: f64,
     ha_mass_w_k: f64,
@@ -132,6 +132,11 @@ struct Derived {
     ev_cop: f64,
     sun_day: SunDay,
     tc_ideal_s: f64,
+    /// Inside conductance of each surface, W/K, and the inverse of its heat capacity.
+    g_in: [f64; N_SURF],
+    inv_c: [f64; N_SURF],
+    pr3: f64,
+    leak_per_mps: f64,
 }
 
 /// The model: parameters, derived constants and state.
@@ -144,6 +149,48 @@ pub struct Model {
     /// Lag factors for the current dt: blower, blend, flap, body.
     lag_dt: f64,
     lag: [f64; 4],
+    h_cache: HCache,
+    sun_memo: [((f64, f64, f64), SunView); 2],
+    sun_memo_next: usize,
+}
+
+/// The sun as one stage sees it: altitude and relative-azimuth sines and cosines.
+#[derive(Debug, Clone, Copy, Default)]
+struct SunView {
+    sun: SunState,
+    lit: bool,
+    sin_b: f64,
+    cos_b: f64,
+    sin_da: f64,
+    cos_da: f64,
+}
+
+/// The last two outside-convection evaluations: a step's end speed is the next one's start.
+#[derive(Debug, Clone, Default)]
+struct HCache {
+    entries: [(f64, f64); 2],
+    next: usize,
+    model: Option<super::convection::ConvectionModel>,
+}
+
+impl HCache {
+    fn get(&mut self, cfg: &Config, pr3: f64, speed_mps: f64) -> f64 {
+        let v = speed_mps + cfg.convection.wind_mps;
+        if self.model == Some(cfg.convection.model) {
+            for (s, h) in self.entries {
+                if s == v {
+                    return h;
+                }
+            }
+        } else {
+            self.model = Some(cfg.convection.model);
+            self.entries = [(f64::NAN, 0.0); 2];
+        }
+        let h = cfg.convection.h_out_pr3(v, pr3);
+        self.entries[self.next] = (v, h);
+        self.next ^= 1;
+        h
+    }
 }
 
 fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
@@ -156,7 +203,7 @@ fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
         p_pa,
         amb: Air::from_tw(cfg.ambient.t_c, w_amb),
         c_amb: psychro::co2_ratio_from_ppm(cfg.ambient.co2_ppm),
-        rho_amb: psychro::density_kg_m3(cfg.ambient.t_c, w_amb, p_pa),
+
         m_da_kg,
         c_mass_j_k: cfg.cabin.interior_mass_kg * cfg.cabin.interior_cp_j_kgk,
         ha_mass_w_k: cfg.cabin.h_in_w_m2k * cfg.cabin.interior_area_m2,
@@ -169,6 +216,16 @@ fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
         cop: cfg.hvac.cop(cfg.ambient.t_c),
         ev_cop: cfg.ev.cop(cfg.ambient.t_c),
         sun_day: cfg.sun.day(),
+        g_in: std::array::from_fn(|i| {
+            surf[i].area_m2 / (surf[i].r_half + 1.0 / cfg.cabin.h_in_w_m2k)
+        }),
+        inv_c: std::array::from_fn(|i| 1.0 / surf[i].c_j_k),
+        pr3: cfg.convection.prandtl.cbrt(),
+        leak_per_mps: cfg.ventilation.leak_coefficient(psychro::density_kg_m3(
+            cfg.ambient.t_c,
+            w_amb,
+            p_pa,
+        )),
         tc_ideal_s: control::pulldown_tc_s(
             cfg.control.pulldown_s,
             t0_cabin_c,
@@ -230,6 +287,9 @@ impl Model {
             out: StepOut::default(),
             lag_dt: f64::NAN,
             lag: [1.0; 4],
+            h_cache: HCache::default(),
+            sun_memo: [((f64::NAN, 0.0, 0.0), SunView::default()); 2],
+            sun_memo_next: 0,
         };
         // Actuators start where the controls are (the engine was not just switched on).
         let c = m.commands(0.0);
@@ -250,6 +310,8 @@ impl Model {
         let t0 = self.cfg.cabin.t_init_c.unwrap_or(self.cfg.ambient.t_c);
         self.d = derive(&self.cfg, self.d.m_da_kg, t0);
         self.state.sun_t_s = f64::NEG_INFINITY;
+        self.h_cache = HCache::default();
+        self.sun_memo = [((f64::NAN, 0.0, 0.0), SunView::default()); 2];
     }
 
     pub fn t_cabin_c(&self) -> f64 {
@@ -275,6 +337,36 @@ impl Model {
     /// Energy stored in cabin air, interior mass and body surfaces, J (0 °C, dry-air datum).
     pub fn stored_energy_j(&self) -> f64 {
         stored_energy(&self.d, &self.state)
+    }
+
+    /// The sun relative to a vehicle at `yaw_rad`, memoising the trigonometry (the sun is
+    /// refreshed once a second and on a straight road the yaw never changes).
+    fn sun_view(&mut self, sun: &SunState, yaw_rad: f64) -> SunView {
+        let lit = sun.e_b_w_m2 > 0.0 || sun.e_d_w_m2 > 0.0;
+        if !lit {
+            return SunView {
+                sun: *sun,
+                ..Default::default()
+            };
+        }
+        let key = (sun.azimuth_rad, sun.altitude_rad, yaw_rad);
+        if let Some(v) = self.sun_memo.iter().find(|(k, _)| *k == key).map(|e| e.1) {
+            return v;
+        }
+        let (sin_b, cos_b) = sun.altitude_rad.sin_cos();
+        let front_bearing = std::f64::consts::FRAC_PI_2 - yaw_rad;
+        let (sin_da, cos_da) = (sun.azimuth_rad - front_bearing).sin_cos();
+        let v = SunView {
+            sun: *sun,
+            lit,
+            sin_b,
+            cos_b,
+            sin_da,
+            cos_da,
+        };
+        self.sun_memo[self.sun_memo_next] = (key, v);
+        self.sun_memo_next ^= 1;
+        v
     }
 
     /// Loop commands for this step from the controller (manual settings, or auto PI).
@@ -313,22 +405,27 @@ impl Model {
         let cmd = self.commands(dt);
         let ideal = self.cfg.control.mode == ControlMode::Ideal;
         let e_before = self.out.stored_energy_j;
-        let s0 = self.state.clone();
-        let d = &self.d;
-        let cfg = &self.cfg;
         // The sun moves 0.004° a second: refresh it once per simulated second.
         let s = &mut self.state;
         if k0.t_s - s.sun_t_s >= 1.0 || k0.t_s < s.sun_t_s {
-            s.sun = d.sun_day.at_run_time(k0.t_s);
+            s.sun = self.d.sun_day.at_run_time(k0.t_s);
             s.sun_t_s = k0.t_s;
         }
-        s.gear = cfg.vehicle.shift(s.gear, k0.speed_mps);
+        s.gear = self.cfg.vehicle.shift(s.gear, k0.speed_mps);
         let (sun, gear) = (s.sun, s.gear);
-
-        let e1 = eval(cfg, d, &s0, k0, &cmd, ideal, &sun, gear);
+        let (v0, v1) = (
+            self.sun_view(&sun, k0.yaw_rad),
+            self.sun_view(&sun, k1.yaw_rad),
+        );
+        let s0 = self.state.clone();
+        let d = &self.d;
+        let cfg = &self.cfg;
+        let h0 = self.h_cache.get(cfg, d.pr3, k0.speed_mps);
+        let h1 = self.h_cache.get(cfg, d.pr3, k1.speed_mps);
+        let e1 = eval(cfg, d, &s0, k0, &cmd, ideal, &v0, gear, h0);
         let mut mid = s0.clone();
         e1.rates.apply(&mut mid, dt);
-        let e2 = eval(cfg, d, &mid, k1, &cmd, ideal, &sun, gear);
+        let e2 = eval(cfg, d, &mid, k1, &cmd, ideal, &v1, gear, h1);
         let s = &mut self.state;
         e1.rates.apply(s, 0.5 * dt);
         e2.rates.apply(s, 0.5 * dt);
@@ -369,6 +466,7 @@ impl Model {
         out.residual_water_kg = m_da * (s.w_cabin - s0.w_cabin) - bound(1);
         out.residual_co2_kg = m_da * (s.c_co2 - s0.c_co2) - bound(2);
         out.stored_energy_j = stored;
+        out.wheel_loads_n = cfg.vehicle.wheel_loads_n(k0.accel_mps2, k0.a_lat_mps2);
         out.throughput_energy_j = 0.5 * (e1.throughput_w + e2.throughput_w) * dt;
         self.out = out;
         &self.out
@@ -423,29 +521,26 @@ fn eval(
     k: &Kinematics,
     cmd: &Commands,
     ideal: bool,
-    sun: &SunState,
+    view: &SunView,
     gear: usize,
+    h_o: f64,
 ) -> Eval {
+    let inv_h_o = 1.0 / h_o;
     let t_c = t_from_h(s.h_cabin_j_kg, s.w_cabin);
     let amb = d.amb;
-    let h_i = cfg.cabin.h_in_w_m2k;
+
     let air_speed = k.speed_mps + cfg.convection.wind_mps;
-    let h_o = cfg.convection.h_out(air_speed);
 
     // Sun on each surface. Surface bearings follow the vehicle's yaw.
-    let sun = *sun;
-    let lit = sun.e_b_w_m2 > 0.0 || sun.e_d_w_m2 > 0.0;
-    let (sin_b, cos_b) = if lit {
-        sun.altitude_rad.sin_cos()
-    } else {
-        (0.0, 0.0)
-    };
-    let (sin_da, cos_da) = if lit {
-        let front_bearing = std::f64::consts::FRAC_PI_2 - k.yaw_rad;
-        (sun.azimuth_rad - front_bearing).sin_cos()
-    } else {
-        (0.0, 0.0)
-    };
+    let SunView {
+        sun,
+        lit,
+        sin_b,
+        cos_b,
+        sin_da,
+        cos_da,
+    } = *view;
+    let sun = &sun;
     let rho_g = cfg.sun.ground_reflectance;
 
     // Solar heat through a surface is told apart from ambient heat by superposition: the
@@ -480,8 +575,8 @@ fn eval(
                 e.reflected * sc.area_m2,
             ];
         }
-        let g_out = sc.area_m2 / (1.0 / h_o + sc.r_half);
-        let g_in = sc.area_m2 / (sc.r_half + 1.0 / h_i);
+        let g_out = sc.area_m2 / (inv_h_o + sc.r_half);
+        let g_in = d.g_in[i];
         let t_s = s.t_surf_c[i];
         let q_out = g_out * (amb.t_c - t_s);
         let q_in = g_in * (t_s - t_c);
@@ -491,14 +586,14 @@ fn eval(
             let tr = sc.transmissivity * irr_w[c];
             let rise = s.t_sol_k[i][c];
             q_sol[c] += tr + g_in * rise;
-            rate_sol[i][c] = (a - (g_out + g_in) * rise) / sc.c_j_k;
+            rate_sol[i][c] = (a - (g_out + g_in) * rise) * d.inv_c[i];
             absorbed += a;
             trans_sum += tr;
         }
         q_in_sum += q_in;
         q_out_sum += q_out;
         abs_sum += absorbed;
-        rate_surf[i] = (q_out + absorbed - q_in) / sc.c_j_k;
+        rate_surf[i] = (q_out + absorbed - q_in) * d.inv_c[i];
     }
     let [q_dir, q_dif, q_ref] = q_sol;
     // What the surfaces push in minus their solar parts (transmitted sun goes to the mass).
@@ -516,7 +611,7 @@ fn eval(
     };
 
     // Leakage.
-    let m_inf = cfg.ventilation.infiltration_kg_s(d.rho_amb, air_speed);
+    let m_inf = (d.leak_per_mps * air_speed.abs()).max(cfg.ventilation.infiltration_min_kg_s);
     let q_ven = m_inf * (amb.h_j_kg - s.h_cabin_j_kg);
     let q_ven_sens = m_inf * cp_moist(s.w_cabin) * (amb.t_c - t_c);
 
@@ -693,7 +788,6 @@ fn eval(
         p_wheel_w: p_wheel,
         p_drive_battery_w: p_drive_bat,
         rpm,
-        wheel_loads_n: cfg.vehicle.wheel_loads_n(k.accel_mps2, k.a_lat_mps2),
         ..Default::default()
     };
     Eval {
@@ -744,8 +838,6 @@ fn average(a: &StepOut, b: &StepOut) -> StepOut {
     );
     o.vent = air(a.vent, b.vent);
     o.evap_out = air(a.evap_out, b.evap_out);
-    for i in 0..4 {
-        o.wheel_loads_n[i] = m(a.wheel_loads_n[i], b.wheel_loads_n[i]);
-    }
+
     o
 }

@@ -179,7 +179,13 @@ impl VehicleParams {
 
     /// Tractive force at the wheels, N: F = m a + ½ρ C_d A V² + C_rr m g cos θ + m g sin θ.
     pub fn road_load_n(&self, speed_mps: f64, accel_mps2: f64, grade: f64) -> f64 {
-        let theta = grade.atan();
+        // cos θ and sin θ of θ = atan(grade), without the trigonometry.
+        let (cos_t, sin_t) = if grade == 0.0 {
+            (1.0, 0.0)
+        } else {
+            let r = 1.0 / (1.0 + grade * grade).sqrt();
+            (r, grade * r)
+        };
         self.mass_kg * accel_mps2
             + 0.5
                 * self.air_density_kg_m3
@@ -188,11 +194,11 @@ impl VehicleParams {
                 * speed_mps
                 * speed_mps
             + if speed_mps > 0.0 {
-                self.rolling_resistance * self.mass_kg * G_M_S2 * theta.cos()
+                self.rolling_resistance * self.mass_kg * G_M_S2 * cos_t
             } else {
                 0.0
             }
-            + self.mass_kg * G_M_S2 * theta.sin()
+            + self.mass_kg * G_M_S2 * sin_t
     }
 
     /// Vertical wheel loads [FL, FR, RL, RR], N, from longitudinal and lateral (positive to the

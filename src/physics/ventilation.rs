@@ -43,12 +43,12 @@ impl VentilationParams {
 
     /// ṁ = ρ C_d A √(2 Δp / ρ) with Δp = c_p ½ρV²  ⇒  ρ C_d A √c_p V; kg/s.
     pub fn infiltration_kg_s(&self, rho_kg_m3: f64, air_speed_mps: f64) -> f64 {
-        let ram = rho_kg_m3
-            * self.leak_cd
-            * self.leak_area_m2
-            * self.leak_cp.sqrt()
-            * air_speed_mps.abs();
-        ram.max(self.infiltration_min_kg_s)
+        (self.leak_coefficient(rho_kg_m3) * air_speed_mps.abs()).max(self.infiltration_min_kg_s)
+    }
+
+    /// ρ C_d A √c_p: infiltration per m/s of air speed, kg/m.
+    pub fn leak_coefficient(&self, rho_kg_m3: f64) -> f64 {
+        rho_kg_m3 * self.leak_cd * self.leak_area_m2 * self.leak_cp.sqrt()
     }
 }
 
