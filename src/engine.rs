@@ -185,16 +185,18 @@ impl Engine {
         let t1 = ((self.steps + 1) as f64 * self.dt_s).min(self.end_s);
         let (k1, s1, p1) = self.sample_at(t1);
         self.next = Some((t1, k1, s1, p1));
-        let o = *self.model.step(dt, &k0, &k1);
+        self.model.step(dt, &k0, &k1);
         self.steps += 1;
-        self.accumulate(&o, dt, t);
+        let setpoint = self.model.cfg.control.setpoint_c;
+        accumulate(&mut self.totals, &self.model.out, dt, t, setpoint);
         if self.finished() {
             self.peek();
         }
     }
+}
 
-    fn accumulate(&mut self, o: &StepOut, dt: f64, t: f64) {
-        let tot = &mut self.totals;
+fn accumulate(tot: &mut Totals, o: &StepOut, dt: f64, t: f64, setpoint_c: f64) {
+    {
         let loads = [
             o.q_met_w, o.q_dir_w, o.q_dif_w, o.q_ref_w, o.q_amb_w, o.q_exh_w, o.q_eng_w, o.q_ven_w,
             o.q_hvac_w, o.q_tot_w,
@@ -221,13 +223,13 @@ impl Engine {
         tot.throughput_j += o.throughput_energy_j;
         tot.t_cabin_max_c = tot.t_cabin_max_c.max(o.t_cabin_c);
         tot.t_cabin_sum_c_s += o.t_cabin_c * dt;
-        if tot.time_to_comfort_s.is_none()
-            && (o.t_cabin_c - self.model.cfg.control.setpoint_c).abs() <= 1.0
-        {
+        if tot.time_to_comfort_s.is_none() && (o.t_cabin_c - setpoint_c).abs() <= 1.0 {
             tot.time_to_comfort_s = Some(t);
         }
     }
+}
 
+impl Engine {
     /// Apply a live setting between steps.
     pub fn apply(&mut self, s: &Setting) -> Result<(), String> {
         s.apply(&mut self.model.cfg)?;

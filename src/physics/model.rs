@@ -150,9 +150,57 @@ pub struct Model {
     lag_dt: f64,
     lag: [f64; 4],
     h_cache: HCache,
-    sun_memo: [((f64, f64, f64), SunView); 2],
+    sun_memo: [(SunKey, SunView); 2],
     sun_memo_next: usize,
+    /// Surface irradiance for the last (sun, heading): on a straight road it changes once a
+    /// simulated second.
+    irr_memo: Option<(SunKey, Irradiance)>,
 }
+
+/// Direct, diffuse and reflected sun on each surface, W (its area included). Surface
+/// bearings follow the vehicle's yaw.
+fn irradiance(d: &Derived, rho_g: f64, view: &SunView) -> [[f64; 3]; N_SURF] {
+    let SunView {
+        sun,
+        lit,
+        sin_b,
+        cos_b,
+        sin_da,
+        cos_da,
+    } = *view;
+    let mut out = [[0.0; 3]; N_SURF];
+    if !lit {
+        return out;
+    }
+    for (o, sc) in out.iter_mut().zip(&d.surf) {
+        let irr = |cos_daz: f64| {
+            sun.on_surface_fast(sin_b, cos_b, sc.cos_tilt, sc.sin_tilt, cos_daz, rho_g)
+        };
+        let e = match sc.facing {
+            Facing::Front | Facing::Level => irr(cos_da),
+            Facing::Rear => irr(-cos_da),
+            Facing::Sides => {
+                let (l, r) = (irr(-sin_da), irr(sin_da));
+                super::sun::SurfaceIrradiance {
+                    direct: 0.5 * (l.direct + r.direct),
+                    diffuse: 0.5 * (l.diffuse + r.diffuse),
+                    reflected: 0.5 * (l.reflected + r.reflected),
+                }
+            }
+        };
+        *o = [
+            e.direct * sc.area_m2,
+            e.diffuse * sc.area_m2,
+            e.reflected * sc.area_m2,
+        ];
+    }
+    out
+}
+
+/// Sun azimuth, altitude and vehicle yaw: what surface irradiance depends on.
+type SunKey = (f64, f64, f64);
+/// Direct, diffuse and reflected sun on each surface, W.
+type Irradiance = [[f64; 3]; N_SURF];
 
 /// The sun as one stage sees it: altitude and relative-azimuth sines and cosines.
 #[derive(Debug, Clone, Copy, Default)]
@@ -290,6 +338,7 @@ impl Model {
             h_cache: HCache::default(),
             sun_memo: [((f64::NAN, 0.0, 0.0), SunView::default()); 2],
             sun_memo_next: 0,
+            irr_memo: None,
         };
         // Actuators start where the controls are (the engine was not just switched on).
         let c = m.commands(0.0);
@@ -312,6 +361,7 @@ impl Model {
         self.state.sun_t_s = f64::NEG_INFINITY;
         self.h_cache = HCache::default();
         self.sun_memo = [((f64::NAN, 0.0, 0.0), SunView::default()); 2];
+        self.irr_memo = None;
     }
 
     pub fn t_cabin_c(&self) -> f64 {
@@ -413,19 +463,26 @@ impl Model {
         }
         s.gear = self.cfg.vehicle.shift(s.gear, k0.speed_mps);
         let (sun, gear) = (s.sun, s.gear);
-        let (v0, v1) = (
-            self.sun_view(&sun, k0.yaw_rad),
-            self.sun_view(&sun, k1.yaw_rad),
-        );
+        // Sun on the surfaces, held over the step (at its start's heading).
+        let key = (sun.azimuth_rad, sun.altitude_rad, k0.yaw_rad);
+        let irr = match self.irr_memo {
+            Some((k, irr)) if k == key => irr,
+            _ => {
+                let v0 = self.sun_view(&sun, k0.yaw_rad);
+                let irr = irradiance(&self.d, self.cfg.sun.ground_reflectance, &v0);
+                self.irr_memo = Some((key, irr));
+                irr
+            }
+        };
         let s0 = self.state.clone();
         let d = &self.d;
         let cfg = &self.cfg;
         let h0 = self.h_cache.get(cfg, d.pr3, k0.speed_mps);
         let h1 = self.h_cache.get(cfg, d.pr3, k1.speed_mps);
-        let e1 = eval(cfg, d, &s0, k0, &cmd, ideal, &v0, gear, h0);
+        let e1 = eval(cfg, d, &s0, k0, &cmd, ideal, &irr, gear, h0);
         let mut mid = s0.clone();
         e1.rates.apply(&mut mid, dt);
-        let e2 = eval(cfg, d, &mid, k1, &cmd, ideal, &v1, gear, h1);
+        let e2 = eval(cfg, d, &mid, k1, &cmd, ideal, &irr, gear, h1);
         let s = &mut self.state;
         e1.rates.apply(s, 0.5 * dt);
         e2.rates.apply(s, 0.5 * dt);
@@ -521,7 +578,7 @@ fn eval(
     k: &Kinematics,
     cmd: &Commands,
     ideal: bool,
-    view: &SunView,
+    irr: &[[f64; 3]; N_SURF],
     gear: usize,
     h_o: f64,
 ) -> Eval {
@@ -530,18 +587,6 @@ fn eval(
     let amb = d.amb;
 
     let air_speed = k.speed_mps + cfg.convection.wind_mps;
-
-    // Sun on each surface. Surface bearings follow the vehicle's yaw.
-    let SunView {
-        sun,
-        lit,
-        sin_b,
-        cos_b,
-        sin_da,
-        cos_da,
-    } = *view;
-    let sun = &sun;
-    let rho_g = cfg.sun.ground_reflectance;
 
     // Solar heat through a surface is told apart from ambient heat by superposition: the
     // node equation is linear, so the node's temperature is the sum of a part driven by
@@ -552,29 +597,7 @@ fn eval(
     let mut rate_surf = [0.0; N_SURF];
     let mut rate_sol = [[0.0; 3]; N_SURF];
     for (i, sc) in d.surf.iter().enumerate() {
-        let mut irr_w = [0.0; 3];
-        if lit {
-            let irr = |cos_daz: f64| {
-                sun.on_surface_fast(sin_b, cos_b, sc.cos_tilt, sc.sin_tilt, cos_daz, rho_g)
-            };
-            let e = match sc.facing {
-                Facing::Front | Facing::Level => irr(cos_da),
-                Facing::Rear => irr(-cos_da),
-                Facing::Sides => {
-                    let (l, r) = (irr(-sin_da), irr(sin_da));
-                    super::sun::SurfaceIrradiance {
-                        direct: 0.5 * (l.direct + r.direct),
-                        diffuse: 0.5 * (l.diffuse + r.diffuse),
-                        reflected: 0.5 * (l.reflected + r.reflected),
-                    }
-                }
-            };
-            irr_w = [
-                e.direct * sc.area_m2,
-                e.diffuse * sc.area_m2,
-                e.reflected * sc.area_m2,
-            ];
-        }
+        let irr_w = irr[i];
         let g_out = sc.area_m2 / (inv_h_o + sc.r_half);
         let g_in = d.g_in[i];
         let t_s = s.t_surf_c[i];
