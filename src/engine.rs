@@ -139,7 +139,7 @@ impl Engine {
     fn sample_at(&mut self, t_s: f64) -> (Kinematics, CycleSample, Pose) {
         let s = self.cycle.sample(t_s, self.cycle_hint);
         self.cycle_hint = s.index;
-        let pose = self.route.pose(&self.cycle, &s, t_s, &mut self.track_hint);
+        let pose = self.route.pose(&self.cycle, &s, &mut self.track_hint);
         let k = Kinematics {
             t_s,
             speed_mps: s.speed_mps,

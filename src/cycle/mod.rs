@@ -26,6 +26,8 @@ pub struct Cycle {
     pub track: Option<track::Track>,
     /// Cumulative distance at each sample (trapezoid rule), m.
     pub distance_m: Vec<f64>,
+    /// Times the samples are driven back to back (`--repeat`).
+    pub laps: usize,
 }
 
 /// Where the cycle is at one instant.
@@ -35,8 +37,9 @@ pub struct CycleSample {
     pub accel_mps2: f64,
     pub distance_m: f64,
     pub grade: f64,
-    /// Index of the segment the instant falls in.
+    /// Index of the segment the instant falls in, and the time within the pass.
     pub index: usize,
+    pub pass_t_s: f64,
 }
 
 /// Published-style statistics of a cycle.
@@ -64,6 +67,7 @@ impl Cycle {
             xy_m: None,
             track: None,
             distance_m: Vec::new(),
+            laps: 1,
         };
         c.fill_distance();
         c
@@ -83,49 +87,43 @@ impl Cycle {
     }
 
     pub fn duration_s(&self) -> f64 {
-        *self.time_s.last().unwrap_or(&0.0)
+        self.pass_s() * self.laps as f64
     }
 
     pub fn total_distance_m(&self) -> f64 {
-        *self.distance_m.last().unwrap_or(&0.0)
+        *self.distance_m.last().unwrap_or(&0.0) * self.laps as f64
     }
 
-    /// The cycle driven `n` times back to back.
+    /// The cycle driven `n` times back to back. The samples are not copied: a long
+    /// repetition costs no memory.
     pub fn repeated(&self, n: usize) -> Cycle {
-        if n <= 1 {
-            return self.clone();
+        let mut c = self.clone();
+        c.laps = self.laps * n.max(1);
+        if c.laps > 1 {
+            c.name = format!("{}x{}", self.name, c.laps);
         }
-        let len = self.time_s.len();
-        let dur = self.duration_s();
-        let mut t = Vec::with_capacity(len * n);
-        let mut v = Vec::with_capacity(len * n);
-        let mut g = Vec::new();
-        let mut xy = self.xy_m.as_ref().map(|_| (Vec::new(), Vec::new()));
-        for k in 0..n {
-            // Later copies skip their first sample, which coincides with the previous end.
-            let start = if k == 0 { 0 } else { 1 };
-            for i in start..len {
-                t.push(self.time_s[i] + k as f64 * dur);
-                v.push(self.speed_mps[i]);
-                if !self.grade.is_empty() {
-                    g.push(self.grade[i]);
-                }
-                if let (Some((x, y)), Some((xs, ys))) = (&self.xy_m, xy.as_mut()) {
-                    xs.push(x[i]);
-                    ys.push(y[i]);
-                }
-            }
-        }
-        let mut c = Cycle::new(format!("{}x{}", self.name, n), t, v);
-        c.grade = g;
-        c.xy_m = xy;
-        c.track = self.track.clone();
         c
+    }
+
+    /// Duration of one pass over the samples, s.
+    fn pass_s(&self) -> f64 {
+        *self.time_s.last().unwrap_or(&0.0)
     }
 
     /// Sample at time `t_s`, starting the segment search at `hint` (the last index), so a
     /// forward-stepping caller pays O(1). Outside the cycle the end values hold, at rest.
     pub fn sample(&self, t_s: f64, hint: usize) -> CycleSample {
+        if self.laps > 1 {
+            let pass = self.pass_s();
+            let k = ((t_s / pass).floor().max(0.0) as usize).min(self.laps - 1);
+            let mut s = self.sample_pass(t_s - k as f64 * pass, hint);
+            s.distance_m += k as f64 * self.distance_m[self.distance_m.len() - 1];
+            return s;
+        }
+        self.sample_pass(t_s, hint)
+    }
+
+    fn sample_pass(&self, t_s: f64, hint: usize) -> CycleSample {
         let n = self.time_s.len();
         if t_s >= self.time_s[n - 1] {
             return CycleSample {
@@ -135,6 +133,7 @@ impl Cycle {
                     + self.speed_mps[n - 1] * (t_s - self.time_s[n - 1]),
                 grade: self.grade.last().copied().unwrap_or(0.0),
                 index: n - 1,
+                pass_t_s: t_s,
             };
         }
         let mut i = hint.min(n - 2);
@@ -158,11 +157,12 @@ impl Cycle {
                 self.grade[i]
             },
             index: i,
+            pass_t_s: t_s,
         }
     }
 
     pub fn stats(&self, source: &str) -> CycleStats {
-        let dur = self.duration_s();
+        let dur = self.pass_s();
         let mut idle = 0.0;
         for i in 1..self.time_s.len() {
             // Time within each segment below 0.1 m/s (linear between samples).
@@ -177,11 +177,12 @@ impl Cycle {
                 dt * ((lim - v0.min(v1)) / (v0 - v1).abs())
             };
         }
-        let dist = self.total_distance_m();
+        let dist = *self.distance_m.last().unwrap_or(&0.0);
+        let laps = self.laps as f64;
         CycleStats {
             name: self.name.clone(),
-            duration_s: dur,
-            distance_m: dist,
+            duration_s: dur * laps,
+            distance_m: dist * laps,
             max_speed_mps: self.speed_mps.iter().cloned().fold(0.0, f64::max),
             mean_speed_mps: if dur > 0.0 { dist / dur } else { 0.0 },
             idle_share: if dur > 0.0 { idle / dur } else { 0.0 },
@@ -409,6 +410,19 @@ mod tests {
         let r = c.repeated(3);
         assert_eq!(r.duration_s(), 1800.0);
         assert!((r.total_distance_m() - 3.0 * c.total_distance_m()).abs() < 1e-6);
-        assert!(r.time_s.windows(2).all(|w| w[1] > w[0]));
+        assert_eq!(r.stats("x").duration_s, 1800.0);
+        // Distance runs on continuously over the joins; the second pass replays the first.
+        let mut hint = 0;
+        let mut last = 0.0;
+        for k in 0..=18000 {
+            let s = r.sample(k as f64 * 0.1, hint);
+            hint = s.index;
+            assert!(s.distance_m >= last - 1e-9);
+            last = s.distance_m;
+        }
+        assert!((last - r.total_distance_m()).abs() < 1e-6);
+        let (a, b) = (r.sample(123.4, 0), r.sample(723.4, 0));
+        assert!((a.speed_mps - b.speed_mps).abs() < 1e-12);
+        assert!((b.distance_m - a.distance_m - c.total_distance_m()).abs() < 1e-6);
     }
 }

@@ -76,7 +76,7 @@ impl Route {
     }
 
     /// Pose at a cycle sample; `hint` carries the track segment between calls.
-    pub fn pose(&self, cycle: &Cycle, s: &CycleSample, t_s: f64, hint: &mut usize) -> Pose {
+    pub fn pose(&self, cycle: &Cycle, s: &CycleSample, hint: &mut usize) -> Pose {
         match self {
             Route::Straight { yaw_rad } => {
                 let (sy, cy) = yaw_rad.sin_cos();
@@ -103,7 +103,7 @@ impl Route {
                 let j = (i + 1).min(n - 1);
                 let (t0, t1) = (cycle.time_s[i], cycle.time_s[j]);
                 let f = if t1 > t0 {
-                    ((t_s - t0) / (t1 - t0)).clamp(0.0, 1.0)
+                    ((s.pass_t_s - t0) / (t1 - t0)).clamp(0.0, 1.0)
                 } else {
                     0.0
                 };

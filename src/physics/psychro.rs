@@ -220,6 +220,56 @@ mod tests {
         }
     }
 
+    /// More points computed with PsychroLib 2.5.0 (SI), −20 °C to 60 °C and at 70 kPa:
+    /// (T °C, φ, P Pa, p_ws Pa, W g/kg, h kJ/kg, T_dp °C, T_wb °C, ρ kg/m³ moist air).
+    type Row9 = (f64, f64, f64, f64, f64, f64, f64, f64, f64);
+    const MORE: [Row9; 7] = [
+        (
+            -20.0, 0.6, 101325.0, 103.260, 0.38053, -19.1825, -25.2129, -20.6125, 1.39410,
+        ),
+        (
+            5.0, 0.7, 101325.0, 872.487, 3.77153, 14.4977, -0.0082, 2.8593, 1.26620,
+        ),
+        (
+            20.0, 0.3, 101325.0, 2338.804, 4.33679, 31.1276, 1.9143, 10.8531, 1.20100,
+        ),
+        (
+            30.0, 0.8, 101325.0, 4246.030, 21.57334, 85.3387, 26.1686, 27.0914, 1.14967,
+        ),
+        (
+            45.0, 0.2, 101325.0, 9593.220, 12.00417, 76.2972, 16.8422, 25.2063, 1.10159,
+        ),
+        (
+            60.0, 0.1, 101325.0, 19943.761, 12.48751, 92.9849, 17.4535, 28.9909, 1.05169,
+        ),
+        (
+            15.0, 0.6, 70000.0, 1705.448, 9.22654, 38.4230, 7.3070, 10.1586, 0.84164,
+        ),
+    ];
+
+    #[test]
+    fn matches_more_psychrolib_points() {
+        for &(t, rh, p, pws, w_gkg, h_kj, tdp, twb, rho) in &MORE {
+            assert!(
+                (p_ws_pa(t) - pws).abs() / pws < 2e-5,
+                "p_ws({t}) = {}",
+                p_ws_pa(t)
+            );
+            let w = w_from_rh(t, rh, p);
+            assert!((w * 1e3 - w_gkg).abs() < 1e-4, "W({t}) = {}", w * 1e3);
+            assert!((enthalpy_j_kg(t, w) / 1e3 - h_kj).abs() < 1e-3, "h({t})");
+            let dp = dew_point_c(pw_from_w(w, p));
+            assert!((dp - tdp).abs() < 2e-3, "T_dp({t}) = {dp}, want {tdp}");
+            let wb = wet_bulb_c(t, w, p);
+            assert!((wb - twb).abs() < 2e-3, "T_wb({t}) = {wb}, want {twb}");
+            assert!(
+                (density_kg_m3(t, w, p) - rho).abs() < 2e-4,
+                "ρ({t}) = {}",
+                density_kg_m3(t, w, p)
+            );
+        }
+    }
+
     #[test]
     fn ice_branch_below_triple_point() {
         // PsychroLib GetSatVapPres: -20 °C over ice 103.26 Pa, -40 °C 12.84 Pa.
