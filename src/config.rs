@@ -28,12 +28,26 @@ const OPTIONAL_KEYS: [&str; 2] = ["cabin.t_init_c", "engine.t_coolant_init_c"];
 pub struct SimParams {
     /// Fixed integration step, s (0.01..1).
     pub dt_s: f64,
+    /// How a step combines flux evaluations (both conserve energy, water and CO₂ exactly).
+    pub integrator: Integrator,
 }
 
 impl Default for SimParams {
     fn default() -> Self {
-        Self { dt_s: 0.1 }
+        Self {
+            dt_s: 0.1,
+            integrator: Integrator::Ab2,
+        }
     }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Heun's method (explicit trapezoid): two evaluations per step.
+    Heun,
+    /// Adams–Bashforth 2: one evaluation per step, reusing the last step's.
+    Ab2,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -188,7 +188,7 @@ impl Engine {
         self.model.step(dt, &k0, &k1);
         self.steps += 1;
         let setpoint = self.model.cfg.control.setpoint_c;
-        accumulate(&mut self.totals, &self.model.out, dt, t, setpoint);
+        accumulate(&mut self.totals, &self.model.applied, dt, t, setpoint);
         if self.finished() {
             self.peek();
         }

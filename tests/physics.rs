@@ -165,9 +165,15 @@ dt_s = 0.5
 /// Energy, water and CO₂ close every step on a long run through every mode and powertrain.
 #[test]
 fn conservation_on_long_runs() {
-    for pt in ["ice", "ev"] {
+    for (pt, integrator) in [
+        ("ice", "heun"),
+        ("ev", "heun"),
+        ("ice", "ab2"),
+        ("ev", "ab2"),
+    ] {
         let cfg = config(&[
             &format!("vehicle.powertrain={pt}"),
+            &format!("sim.integrator={integrator}"),
             "occupants.count=3",
             "cabin.t_init_c=55",
         ]);
@@ -270,13 +276,14 @@ fn loads_sum_to_the_cabin_energy_change() {
     assert!(s.q_dir_kj > 0.0 && s.q_hvac_kj < 0.0 && s.q_amb_kj > 0.0);
 }
 
-/// Halving dt moves the cabin temperature by less than 0.01 K.
+/// Halving dt moves the cabin temperature by less than 0.01 K, with either integrator.
 #[test]
 fn dt_convergence() {
-    let trace = |dt: f64, mode: &str| {
+    let trace = |dt: f64, mode: &str, integrator: &str| {
         let cfg = config(&[
             &format!("sim.dt_s={dt}"),
             &format!("control.mode={mode}"),
+            &format!("sim.integrator={integrator}"),
             "cabin.t_init_c=50",
         ]);
         let mut e =
@@ -291,15 +298,18 @@ fn dt_convergence() {
         }
         out
     };
-    for mode in ["manual", "auto"] {
-        let a = trace(0.1, mode);
-        let b = trace(0.05, mode);
-        let worst = a
-            .iter()
-            .zip(&b)
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0, f64::max);
-        assert!(worst < 0.01, "{mode}: {worst} K");
+    for integrator in ["heun", "ab2"] {
+        for mode in ["manual", "auto"] {
+            let a = trace(0.1, mode, integrator);
+            let b = trace(0.05, mode, integrator);
+            let worst = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            eprintln!("dt convergence {integrator} {mode}: {worst} K");
+            assert!(worst < 0.01, "{integrator} {mode}: {worst} K");
+        }
     }
 }
 

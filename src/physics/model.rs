@@ -12,7 +12,7 @@ use super::psychro::{self, cp_moist, enthalpy_j_kg, h_liquid_j_kg, t_from_h};
 use super::sun::{SunDay, SunState};
 use super::surface::{FACINGS, Facing, N_SURF, SurfaceConst};
 use super::vehicle::Powertrain;
-use crate::config::Config;
+use crate::config::{Config, Integrator};
 
 /// What the drive cycle and route give the model at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -145,7 +145,15 @@ pub struct Model {
     pub cfg: Config,
     d: Derived,
     pub state: State,
+    /// The flows at the state the last step started from (what a consumer shows).
     pub out: StepOut,
+    /// The flows the last step applied (what totals integrate), with its residuals.
+    pub applied: StepOut,
+    /// This step's and (AB2) the last step's evaluations; `cur` is where the next goes.
+    evals: [Eval; 2],
+    cur: usize,
+    have_prev: bool,
+    prev_dt: f64,
     /// Lag factors for the current dt: blower, blend, flap, body.
     lag_dt: f64,
     lag: [f64; 4],
@@ -333,6 +341,11 @@ impl Model {
             d,
             state,
             out: StepOut::default(),
+            applied: StepOut::default(),
+            evals: [Eval::default(), Eval::default()],
+            cur: 0,
+            have_prev: false,
+            prev_dt: 0.0,
             lag_dt: f64::NAN,
             lag: [1.0; 4],
             h_cache: HCache::default(),
@@ -362,6 +375,7 @@ impl Model {
         self.h_cache = HCache::default();
         self.sun_memo = [((f64::NAN, 0.0, 0.0), SunView::default()); 2];
         self.irr_memo = None;
+        self.have_prev = false;
     }
 
     pub fn t_cabin_c(&self) -> f64 {
@@ -474,18 +488,61 @@ impl Model {
                 irr
             }
         };
-        let s0 = self.state.clone();
+        // The state the step starts from, as consumers see it.
+        let pre = Pre::of(&self.state);
         let d = &self.d;
         let cfg = &self.cfg;
         let h0 = self.h_cache.get(cfg, d.pr3, k0.speed_mps);
         let h1 = self.h_cache.get(cfg, d.pr3, k1.speed_mps);
-        let e1 = eval(cfg, d, &s0, k0, &cmd, ideal, &irr, gear, h0);
-        let mut mid = s0.clone();
-        e1.rates.apply(&mut mid, dt);
-        let e2 = eval(cfg, d, &mid, k1, &cmd, ideal, &irr, gear, h1);
+        let cur = self.cur;
+        self.evals[cur] = eval(cfg, d, &self.state, k0, &cmd, ideal, &irr, gear, h0);
+        // The fluxes applied this step: a weighted sum of conservative evaluations, so the
+        // residuals stay at round-off whatever the weights.
+        let (bound, throughput) = match cfg.sim.integrator {
+            Integrator::Heun => {
+                let e1 = &self.evals[cur];
+                let mut pred = self.state.clone();
+                e1.rates.apply(&mut pred, dt);
+                let e2 = eval(cfg, d, &pred, k1, &cmd, ideal, &irr, gear, h1);
+                e1.rates.apply(&mut self.state, 0.5 * dt);
+                e2.rates.apply(&mut self.state, 0.5 * dt);
+                combine_into(&mut self.applied, &e1.out, &e2.out, 0.5, 0.5);
+                self.have_prev = false;
+                (
+                    std::array::from_fn(|i| 0.5 * (e1.boundary[i] + e2.boundary[i]) * dt),
+                    0.5 * (e1.throughput_w + e2.throughput_w) * dt,
+                )
+            }
+            Integrator::Ab2 => {
+                // Adams–Bashforth 2 on the last step's fluxes; Euler on the first step, after
+                // a setting changed, and when dt changed.
+                let (e1, e0) = if cur == 0 {
+                    let (x, y) = self.evals.split_at_mut(1);
+                    (&x[0], &y[0])
+                } else {
+                    let (x, y) = self.evals.split_at_mut(1);
+                    (&y[0], &x[0])
+                };
+                let use_prev = self.have_prev && self.prev_dt == dt;
+                self.have_prev = true;
+                self.prev_dt = dt;
+                self.cur ^= 1;
+                if use_prev {
+                    e1.rates.apply(&mut self.state, 1.5 * dt);
+                    e0.rates.apply(&mut self.state, -0.5 * dt);
+                    combine_into(&mut self.applied, &e1.out, &e0.out, 1.5, -0.5);
+                    (
+                        std::array::from_fn(|i| (1.5 * e1.boundary[i] - 0.5 * e0.boundary[i]) * dt),
+                        (1.5 * e1.throughput_w - 0.5 * e0.throughput_w).abs() * dt,
+                    )
+                } else {
+                    e1.rates.apply(&mut self.state, dt);
+                    self.applied.clone_from(&e1.out);
+                    (e1.boundary.map(|x| x * dt), e1.throughput_w * dt)
+                }
+            }
+        };
         let s = &mut self.state;
-        e1.rates.apply(s, 0.5 * dt);
-        e2.rates.apply(s, 0.5 * dt);
 
         // Actuators and body attitude follow their targets.
         let [lb, lbl, lf, lbody] = self.lag;
@@ -505,28 +562,68 @@ impl Model {
         // independently of the updates.
         let stored = stored_energy(d, s);
         let m_da = d.m_da_kg;
-        let bound = |i: usize| 0.5 * (e1.boundary[i] + e2.boundary[i]) * dt;
-        let mut out = average(&e1.out, &e2.out);
-        out.t_cabin_c = t_from_h(s0.h_cabin_j_kg, s0.w_cabin);
-        out.w_cabin = s0.w_cabin;
-        out.c_co2 = s0.c_co2;
-        out.t_mass_c = s0.t_mass_c;
-        out.t_surf_c = s0.t_surf_c;
-        out.t_coolant_c = s0.t_coolant_c;
-        out.gear = gear;
-        out.pitch_deg = s0.pitch_deg;
-        out.roll_deg = s0.roll_deg;
-        out.fan_kg_s = s0.fan_kg_s;
-        out.recirc_frac = s0.recirc_frac;
-        out.blend = s0.blend;
-        out.residual_energy_j = (stored - e_before) - bound(0);
-        out.residual_water_kg = m_da * (s.w_cabin - s0.w_cabin) - bound(1);
-        out.residual_co2_kg = m_da * (s.c_co2 - s0.c_co2) - bound(2);
-        out.stored_energy_j = stored;
-        out.wheel_loads_n = cfg.vehicle.wheel_loads_n(k0.accel_mps2, k0.a_lat_mps2);
-        out.throughput_energy_j = 0.5 * (e1.throughput_w + e2.throughput_w) * dt;
-        self.out = out;
+        let wheels = cfg.vehicle.wheel_loads_n(k0.accel_mps2, k0.a_lat_mps2);
+        self.out.clone_from(&self.evals[cur].out);
+        for o in [&mut self.out, &mut self.applied] {
+            pre.write(o, gear);
+            o.wheel_loads_n = wheels;
+            o.stored_energy_j = stored;
+        }
+        let a = &mut self.applied;
+        a.residual_energy_j = (stored - e_before) - bound[0];
+        a.residual_water_kg = m_da * (s.w_cabin - pre.w_cabin) - bound[1];
+        a.residual_co2_kg = m_da * (s.c_co2 - pre.c_co2) - bound[2];
+        a.throughput_energy_j = throughput;
         &self.out
+    }
+}
+
+/// What consumers see of the state a step starts from.
+#[derive(Debug, Clone, Copy)]
+struct Pre {
+    t_cabin_c: f64,
+    w_cabin: f64,
+    c_co2: f64,
+    t_mass_c: f64,
+    t_surf_c: [f64; N_SURF],
+    t_coolant_c: f64,
+    pitch_deg: f64,
+    roll_deg: f64,
+    fan_kg_s: f64,
+    recirc_frac: f64,
+    blend: f64,
+}
+
+impl Pre {
+    fn of(s: &State) -> Pre {
+        Pre {
+            t_cabin_c: t_from_h(s.h_cabin_j_kg, s.w_cabin),
+            w_cabin: s.w_cabin,
+            c_co2: s.c_co2,
+            t_mass_c: s.t_mass_c,
+            t_surf_c: s.t_surf_c,
+            t_coolant_c: s.t_coolant_c,
+            pitch_deg: s.pitch_deg,
+            roll_deg: s.roll_deg,
+            fan_kg_s: s.fan_kg_s,
+            recirc_frac: s.recirc_frac,
+            blend: s.blend,
+        }
+    }
+
+    fn write(&self, o: &mut StepOut, gear: usize) {
+        o.t_cabin_c = self.t_cabin_c;
+        o.w_cabin = self.w_cabin;
+        o.c_co2 = self.c_co2;
+        o.t_mass_c = self.t_mass_c;
+        o.t_surf_c = self.t_surf_c;
+        o.t_coolant_c = self.t_coolant_c;
+        o.gear = gear;
+        o.pitch_deg = self.pitch_deg;
+        o.roll_deg = self.roll_deg;
+        o.fan_kg_s = self.fan_kg_s;
+        o.recirc_frac = self.recirc_frac;
+        o.blend = self.blend;
     }
 }
 
@@ -561,6 +658,7 @@ impl Rates {
 }
 
 /// One evaluation of every flux at a state.
+#[derive(Debug, Clone, Default)]
 struct Eval {
     rates: Rates,
     out: StepOut,
@@ -821,15 +919,15 @@ fn eval(
     }
 }
 
-/// The mean of two stages' outputs (what the step applied); flags from the first.
-fn average(a: &StepOut, b: &StepOut) -> StepOut {
-    let m = |x: f64, y: f64| 0.5 * (x + y);
+/// `wa a + wb b` of two evaluations' flows (what a step applied); states and flags from `a`.
+fn combine_into(o: &mut StepOut, a: &StepOut, b: &StepOut, wa: f64, wb: f64) {
+    let m = |x: f64, y: f64| wa * x + wb * y;
     let air = |x: Air, y: Air| Air {
         t_c: m(x.t_c, y.t_c),
         w: m(x.w, y.w),
         h_j_kg: m(x.h_j_kg, y.h_j_kg),
     };
-    let mut o = *a;
+    o.clone_from(a);
     macro_rules! avg {
         ($($f:ident),*) => { $( o.$f = m(a.$f, b.$f); )* };
     }
@@ -861,6 +959,4 @@ fn average(a: &StepOut, b: &StepOut) -> StepOut {
     );
     o.vent = air(a.vent, b.vent);
     o.evap_out = air(a.evap_out, b.evap_out);
-
-    o
 }
