@@ -121,3 +121,69 @@ impl Route {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cycle::{Cycle, load};
+    use std::path::Path;
+
+    fn drive(c: &Cycle, r: &Route) -> Vec<Pose> {
+        let mut hint = (0, 0);
+        let mut out = Vec::new();
+        for k in 0..=(c.duration_s() as usize) {
+            let s = c.sample(k as f64, hint.0);
+            hint.0 = s.index;
+            out.push(r.pose(c, &s, &mut hint.1));
+        }
+        out
+    }
+
+    #[test]
+    fn straight_road_follows_its_heading() {
+        let c = load("us06", Path::new(".")).unwrap();
+        let p = RouteParams {
+            kind: RouteKind::Straight,
+            heading_deg: 90.0,
+            track: "lap".into(),
+        };
+        let r = Route::for_cycle(&c, &p).unwrap();
+        let last = *drive(&c, &r).last().unwrap();
+        assert!(last.x_m.abs() < 1e-6 && (last.y_m - c.total_distance_m()).abs() < 1e-6);
+        assert_eq!(last.a_lat_mps2, 0.0);
+    }
+
+    #[test]
+    fn bare_traces_can_lap_a_track() {
+        let c = load("udds", Path::new(".")).unwrap();
+        let p = RouteParams {
+            kind: RouteKind::Track,
+            heading_deg: 0.0,
+            track: "lap".into(),
+        };
+        let r = Route::for_cycle(&c, &p).unwrap();
+        let poses = drive(&c, &r);
+        // The lap's bounding box (595 m main straight, ≈ 700 m tall) holds every pose, the
+        // heading turns through corners and the car feels lateral acceleration in them.
+        assert!(
+            poses
+                .iter()
+                .all(|p| p.x_m > -50.0 && p.x_m < 700.0 && p.y_m > -100.0 && p.y_m < 800.0)
+        );
+        assert!(poses.iter().any(|p| p.a_lat_mps2 > 1.0));
+        let yaws: Vec<f64> = poses.iter().map(|p| p.yaw_rad.sin()).collect();
+        assert!(yaws.iter().any(|s| *s > 0.9) && yaws.iter().any(|s| *s < -0.9));
+    }
+
+    #[test]
+    fn xy_columns_give_the_path() {
+        let text = "time_s,speed_mps,x_m,y_m\n0,0,0,0\n10,10,50,50\n20,0,100,100\n";
+        let c = crate::cycle::read::parse("xy", text).unwrap();
+        let r = Route::for_cycle(&c, &RouteParams::default()).unwrap();
+        let s = c.sample(15.0, 0);
+        let mut h = 0;
+        let p = r.pose(&c, &s, &mut h);
+        assert!((p.x_m - 75.0).abs() < 1e-9 && (p.y_m - 75.0).abs() < 1e-9);
+        assert!((p.yaw_rad - std::f64::consts::FRAC_PI_4).abs() < 1e-9);
+    }
+}
