@@ -98,6 +98,15 @@ pub struct Config {
     pub engine: EngineParams,
     pub ev: EvParams,
     pub route: RouteParams,
+    pub tui: TuiParams,
+}
+
+/// The workbench (config section `[tui]`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TuiParams {
+    /// Key remaps: action name → keys, e.g. `pause = ["p"]`; unnamed actions keep theirs.
+    pub keys: std::collections::BTreeMap<String, Vec<String>>,
 }
 
 /// `Err` naming the key and the value when `v` is outside `lo..=hi` or not finite.
@@ -262,7 +271,8 @@ pub fn parse_value(v: &str) -> Value {
 }
 
 fn key_known(base: &Table, key: &str) -> bool {
-    if OPTIONAL_KEYS.contains(&key) {
+    // Key remaps name actions, checked when the keymap is built.
+    if OPTIONAL_KEYS.contains(&key) || key.starts_with("tui.keys.") {
         return true;
     }
     let mut cur = base;

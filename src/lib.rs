@@ -11,3 +11,4 @@ pub mod physics;
 pub mod play;
 pub mod script;
 pub mod settings;
+pub mod tui;

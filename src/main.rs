@@ -1,6 +1,7 @@
 //! The `cabin` command line.
 
 use cabin::play::{self, PlayOptions};
+use cabin::tui::TuiOptions;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,6 +21,27 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
+    /// The interactive workbench (also what `cabin` alone opens, on the lap).
+    Tui {
+        /// Cycle name or path.
+        #[arg(long, default_value = "lap")]
+        cycle: String,
+        /// Config file(s) overriding the defaults.
+        #[arg(long)]
+        config: Vec<PathBuf>,
+        /// Override one key, e.g. `--set ambient.t_c=35`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Record the session's settings changes as a `play --script` file.
+        #[arg(long)]
+        record: Option<PathBuf>,
+        /// Stream the trace as CSV, as `play --out` does.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// CSV rows per simulated second.
+        #[arg(long, default_value_t = 1.0)]
+        rate: f64,
+    },
     /// Run a drive cycle headless: CSV trace, JSON summary, table on stdout.
     Play {
         /// Cycle name (`cabin cycles` lists them) or a path to a CSV/EPA text/track file.
@@ -76,12 +98,34 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
     let cycles_dir = PathBuf::from("cycles");
     match cli.cmd {
         None => {
-            eprintln!(
-                "cabin: the interactive workbench is not built yet; run a cycle headless with"
-            );
-            eprintln!("  cabin play --cycle lap");
-            eprintln!("(`cabin --help` lists the commands)");
-            Ok(ExitCode::from(2))
+            let opts = TuiOptions {
+                cycle: "lap".into(),
+                rate_hz: 1.0,
+                cycles_dir,
+                ..Default::default()
+            };
+            cabin::tui::run(&opts)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Cmd::Tui {
+            cycle,
+            config,
+            sets,
+            record,
+            out,
+            rate,
+        }) => {
+            let opts = TuiOptions {
+                cycle,
+                configs: config,
+                sets,
+                record,
+                out,
+                rate_hz: rate,
+                cycles_dir,
+            };
+            cabin::tui::run(&opts)?;
+            Ok(ExitCode::SUCCESS)
         }
         Some(Cmd::Cycles { json }) => {
             let list = cabin::cycle::list(&cycles_dir);

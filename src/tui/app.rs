@@ -1,0 +1,549 @@
+//! The workbench's state and behaviour, without a terminal: actions change the engine's
+//! settings, `tick` runs the steps the pacer asks for, the recorder keeps every change.
+//! Everything here is testable with injected durations.
+
+use super::keymap::Action;
+use super::pacer::{Pacer, Plan};
+use crate::config::Config;
+use crate::cycle::{self, Cycle};
+use crate::engine::{Engine, Signals, Summary};
+use crate::output::csv::CsvWriter;
+use crate::physics::control::ControlMode;
+use crate::physics::convection::ConvectionModel;
+use crate::script::{Event, Script};
+use crate::settings::Setting;
+use std::collections::VecDeque;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// The dashboard's controls, in the order they are listed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    AmbientT,
+    AmbientRh,
+    Fan,
+    Heat,
+    Ac,
+    Recirc,
+    Setpoint,
+}
+
+pub const CONTROLS: [Control; 7] = [
+    Control::AmbientT,
+    Control::AmbientRh,
+    Control::Fan,
+    Control::Heat,
+    Control::Ac,
+    Control::Recirc,
+    Control::Setpoint,
+];
+
+/// One sample of the charts' history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub t_s: f64,
+    pub t_cabin_c: f64,
+    pub t_vent_c: f64,
+    pub t_amb_c: f64,
+    pub setpoint_c: f64,
+    pub rh_cabin: f64,
+    pub rh_vent: f64,
+    pub co2_ppm: f64,
+}
+
+/// Simulated seconds the charts show.
+pub const WINDOW_S: f64 = 300.0;
+
+pub struct App {
+    pub engine: Engine,
+    /// The cycle's speed over its whole duration, for the speed chart.
+    pub trace: Vec<(f64, f64)>,
+    base_cfg: Config,
+    pub cycle_name: String,
+    cycles_dir: PathBuf,
+    pub pacer: Pacer,
+    pub selected: usize,
+    pub psychro: bool,
+    pub humidity: bool,
+    pub help: bool,
+    /// The cycle picker: names and the highlighted row.
+    pub picker: Option<(Vec<String>, usize)>,
+    pub history: VecDeque<Sample>,
+    pub recording: bool,
+    pub recorded: Vec<Event>,
+    pub record_path: Option<PathBuf>,
+    csv: Option<CsvWriter<BufWriter<File>>>,
+    next_row_s: f64,
+    rate_hz: f64,
+    pub status: String,
+    pub summary: Option<Summary>,
+    pub quit: bool,
+    /// Something changed since the last draw.
+    pub dirty: bool,
+    /// Simulated seconds per wall second over the last second, measured.
+    pub measured_factor: f64,
+    meter: (f64, Duration),
+    started: Instant,
+}
+
+impl App {
+    pub fn new(cfg: Config, cycle: Cycle, cycles_dir: &Path) -> Result<App, String> {
+        let name = cycle.name.clone();
+        let engine = Engine::new(cfg.clone(), cycle)?;
+        let mut app = App {
+            trace: speed_trace(&engine.cycle),
+            engine,
+            base_cfg: cfg,
+            cycle_name: name,
+            cycles_dir: cycles_dir.to_path_buf(),
+            pacer: Pacer::default(),
+            selected: 0,
+            psychro: false,
+            humidity: false,
+            help: false,
+            picker: None,
+            history: VecDeque::new(),
+            recording: false,
+            recorded: Vec::new(),
+            record_path: None,
+            csv: None,
+            next_row_s: 0.0,
+            rate_hz: 1.0,
+            status: String::new(),
+            summary: None,
+            quit: false,
+            dirty: true,
+            measured_factor: 0.0,
+            meter: (0.0, Duration::ZERO),
+            started: Instant::now(),
+        };
+        app.sample();
+        Ok(app)
+    }
+
+    /// Stream the trace to a CSV as the session runs (`--out`), at `rate_hz` rows per
+    /// simulated second.
+    pub fn stream_csv(&mut self, path: &Path, rate_hz: f64) -> Result<(), String> {
+        let f = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        self.csv = Some(
+            CsvWriter::new(BufWriter::new(f)).map_err(|e| format!("{}: {e}", path.display()))?,
+        );
+        self.rate_hz = rate_hz;
+        Ok(())
+    }
+
+    /// Record settings changes to a script file (`--record`), from the start.
+    pub fn record_to(&mut self, path: &Path) {
+        self.record_path = Some(path.to_path_buf());
+        self.recording = true;
+    }
+
+    pub fn signals(&self) -> Signals {
+        self.engine.signals()
+    }
+
+    /// Run what the pacer owes for `wall` of real time. `budget` bounds a "max" frame.
+    pub fn tick(&mut self, wall: Duration, budget: Duration) {
+        if self.summary.is_some() || self.picker.is_some() {
+            return;
+        }
+        let t0 = self.engine.time_s();
+        match self.pacer.plan(wall, self.engine.dt_s()) {
+            Plan::Steps(n) => {
+                for _ in 0..n {
+                    if !self.step_once() {
+                        break;
+                    }
+                }
+            }
+            Plan::Max => {
+                let start = Instant::now();
+                'frame: while start.elapsed() < budget {
+                    for _ in 0..256 {
+                        if !self.step_once() {
+                            break 'frame;
+                        }
+                    }
+                }
+            }
+        }
+        // Measured speed over about a second of wall time.
+        self.meter.0 += self.engine.time_s() - t0;
+        self.meter.1 += wall;
+        if self.meter.1 >= Duration::from_secs(1) {
+            self.measured_factor = self.meter.0 / self.meter.1.as_secs_f64();
+            self.meter = (0.0, Duration::ZERO);
+            self.dirty = true;
+        }
+        if self.engine.time_s() > t0 {
+            self.dirty = true;
+        }
+    }
+
+    /// One physics step with its outputs; false at the end of the cycle.
+    pub fn step_once(&mut self) -> bool {
+        if self.engine.finished() {
+            self.finish();
+            return false;
+        }
+        let t = self.engine.steps() as f64 * self.engine.dt_s();
+        self.engine.advance();
+        if let Some(w) = self.csv.as_mut()
+            && t + 1e-6 >= self.next_row_s
+        {
+            if let Err(e) = w.write(&self.engine.signals()) {
+                self.status = format!("trace: {e}");
+                self.csv = None;
+            }
+            while self.next_row_s <= t + 1e-6 {
+                self.next_row_s += 1.0 / self.rate_hz;
+            }
+        }
+        if self
+            .history
+            .back()
+            .is_none_or(|s| self.engine.time_s() - s.t_s >= 1.0)
+        {
+            self.sample();
+        }
+        if self.engine.finished() {
+            self.finish();
+            return false;
+        }
+        true
+    }
+
+    fn sample(&mut self) {
+        let s = self.engine.signals();
+        self.history.push_back(Sample {
+            t_s: s.time_s,
+            t_cabin_c: s.t_cabin_c,
+            t_vent_c: s.t_vent_c,
+            t_amb_c: s.out.t_amb_c,
+            setpoint_c: s.setpoint_c,
+            rh_cabin: s.rh_cabin,
+            rh_vent: s.rh_vent,
+            co2_ppm: s.co2_ppm,
+        });
+        while self
+            .history
+            .front()
+            .is_some_and(|f| s.time_s - f.t_s > WINDOW_S)
+        {
+            self.history.pop_front();
+        }
+    }
+
+    fn finish(&mut self) {
+        if self.summary.is_none() {
+            if let Some(w) = self.csv.as_mut() {
+                let s = self.engine.signals();
+                if self.next_row_s <= s.time_s + 1e-6 {
+                    let _ = w.write(&s);
+                    self.next_row_s = f64::INFINITY;
+                }
+                let _ = w.flush();
+            }
+            self.summary = Some(self.engine.summary(self.started.elapsed().as_secs_f64()));
+            self.status = "end of cycle: R restarts, L picks another, q quits".into();
+            self.dirty = true;
+        }
+    }
+
+    /// Apply a live setting now, record it, say so.
+    pub fn set(&mut self, s: Setting) {
+        match self.engine.apply(&s) {
+            Ok(()) => {
+                let t = self.engine.steps() as f64 * self.engine.dt_s();
+                if self.recording {
+                    self.recorded.push(Event {
+                        time_s: t,
+                        setting: s,
+                        line: 0,
+                    });
+                }
+                self.status = format!("{:.1} s: {} = {}", t, s.key(), s.value_toml());
+            }
+            Err(e) => self.status = e,
+        }
+        self.dirty = true;
+    }
+
+    fn adjust(&mut self, c: Control, up: bool) {
+        let cfg = &self.engine.model.cfg;
+        let sign = if up { 1.0 } else { -1.0 };
+        let s = match c {
+            Control::AmbientT => Setting::AmbientT((cfg.ambient.t_c + sign).clamp(-40.0, 55.0)),
+            Control::AmbientRh => {
+                Setting::AmbientRh(round(cfg.ambient.rh + 0.05 * sign, 0.01).clamp(0.0, 1.0))
+            }
+            Control::Fan => Setting::Fan(
+                round(cfg.hvac.fan_kg_s + 0.01 * sign, 0.001).clamp(0.0, cfg.hvac.fan_max_kg_s),
+            ),
+            Control::Heat => Setting::Heat(round(cfg.hvac.heat + 0.1 * sign, 0.01).clamp(0.0, 1.0)),
+            Control::Ac => Setting::Ac(!cfg.hvac.ac),
+            Control::Recirc => Setting::Recirc(!cfg.hvac.recirc),
+            Control::Setpoint => {
+                Setting::Setpoint((cfg.control.setpoint_c + 0.5 * sign).clamp(10.0, 35.0))
+            }
+        };
+        self.set(s);
+    }
+
+    pub fn handle(&mut self, a: Action) {
+        self.dirty = true;
+        if let Some((names, row)) = self.picker.as_mut() {
+            match a {
+                Action::SelectPrev => *row = row.saturating_sub(1),
+                Action::SelectNext => *row = (*row + 1).min(names.len().saturating_sub(1)),
+                Action::Increase | Action::PickCycle => {
+                    let name = names[*row].clone();
+                    self.picker = None;
+                    self.load_cycle(&name);
+                }
+                Action::Quit | Action::Help => self.picker = None,
+                _ => {}
+            }
+            return;
+        }
+        // Any key closes the help popup (q and Esc too: a second one quits).
+        if self.help {
+            self.help = false;
+            if matches!(a, Action::Help | Action::Quit) {
+                return;
+            }
+        }
+        let cfg = &self.engine.model.cfg;
+        match a {
+            Action::Quit => self.quit = true,
+            Action::Pause => self.pacer.toggle_pause(),
+            Action::Slower => self.pacer.slower(),
+            Action::Faster => self.pacer.faster(),
+            Action::Step => {
+                if self.pacer.paused {
+                    self.step_once();
+                }
+            }
+            Action::Restart => self.restart(),
+            Action::PickCycle => {
+                let mut names: Vec<String> = cycle::builtin_names()
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect();
+                if let Ok(rd) = std::fs::read_dir(&self.cycles_dir) {
+                    let mut extra: Vec<String> = rd
+                        .filter_map(|e| e.ok())
+                        .filter_map(|e| {
+                            e.path()
+                                .file_stem()
+                                .map(|s| s.to_string_lossy().into_owned())
+                        })
+                        .filter(|n| !names.contains(n))
+                        .collect();
+                    extra.sort();
+                    names.extend(extra);
+                }
+                let row = names
+                    .iter()
+                    .position(|n| *n == self.cycle_name)
+                    .unwrap_or(0);
+                self.picker = Some((names, row));
+            }
+            Action::SelectPrev => {
+                self.selected = (self.selected + CONTROLS.len() - 1) % CONTROLS.len()
+            }
+            Action::SelectNext => self.selected = (self.selected + 1) % CONTROLS.len(),
+            Action::Increase => self.adjust(CONTROLS[self.selected], true),
+            Action::Decrease => self.adjust(CONTROLS[self.selected], false),
+            Action::ToggleAc => self.adjust(Control::Ac, true),
+            Action::ToggleRecirc => self.adjust(Control::Recirc, true),
+            Action::FanUp => self.adjust(Control::Fan, true),
+            Action::FanDown => self.adjust(Control::Fan, false),
+            Action::HeatUp => self.adjust(Control::Heat, true),
+            Action::HeatDown => self.adjust(Control::Heat, false),
+            Action::AmbientUp => self.adjust(Control::AmbientT, true),
+            Action::AmbientDown => self.adjust(Control::AmbientT, false),
+            Action::RhUp => self.adjust(Control::AmbientRh, true),
+            Action::RhDown => self.adjust(Control::AmbientRh, false),
+            Action::Convection => {
+                let all = ConvectionModel::ALL;
+                let i = all
+                    .iter()
+                    .position(|m| *m == cfg.convection.model)
+                    .unwrap_or(0);
+                self.set(Setting::Convection(all[(i + 1) % all.len()]));
+            }
+            Action::Mode => {
+                let all = ControlMode::ALL;
+                let i = all.iter().position(|m| *m == cfg.control.mode).unwrap_or(0);
+                self.set(Setting::Mode(all[(i + 1) % all.len()]));
+            }
+            Action::Psychro => self.psychro = !self.psychro,
+            Action::Humidity => self.humidity = !self.humidity,
+            Action::Record => {
+                if self.recording {
+                    self.recording = false;
+                    self.status = match self.save_recording() {
+                        Ok(Some(p)) => format!("recording saved to {}", p.display()),
+                        Ok(None) => "recording stopped".into(),
+                        Err(e) => e,
+                    };
+                } else {
+                    if self.record_path.is_none() {
+                        self.record_path = Some(PathBuf::from("cabin-session.toml"));
+                    }
+                    self.recording = true;
+                    self.status = "recording settings changes".into();
+                }
+            }
+            Action::Help => self.help = true,
+        }
+    }
+
+    /// Write the recorded changes as a `play --script` file.
+    pub fn save_recording(&mut self) -> Result<Option<PathBuf>, String> {
+        let Some(p) = self.record_path.clone() else {
+            return Ok(None);
+        };
+        let script = Script {
+            events: self.recorded.clone(),
+        };
+        std::fs::write(&p, script.to_toml()).map_err(|e| format!("{}: {e}", p.display()))?;
+        Ok(Some(p))
+    }
+
+    /// Flush what is being written (on every way out).
+    pub fn close(&mut self) -> Result<(), String> {
+        if let Some(w) = self.csv.as_mut() {
+            w.flush().map_err(|e| e.to_string())?;
+        }
+        if self.recording || !self.recorded.is_empty() {
+            self.save_recording()?;
+        }
+        Ok(())
+    }
+
+    fn restart(&mut self) {
+        let cycle = self.engine.cycle.clone();
+        self.reset_with(cycle);
+    }
+
+    fn load_cycle(&mut self, name: &str) {
+        match cycle::load(name, &self.cycles_dir) {
+            Ok(c) => {
+                self.cycle_name = c.name.clone();
+                self.reset_with(c);
+            }
+            Err(e) => self.status = e,
+        }
+    }
+
+    fn reset_with(&mut self, cycle: Cycle) {
+        match Engine::new(self.base_cfg.clone(), cycle) {
+            Ok(e) => {
+                self.trace = speed_trace(&e.cycle);
+                self.engine = e;
+                self.history.clear();
+                self.summary = None;
+                self.recorded.clear();
+                self.csv = None;
+                self.sample();
+                self.status = format!("restarted {}", self.cycle_name);
+            }
+            Err(e) => self.status = e,
+        }
+    }
+}
+
+/// At most 600 points of the speed trace, sampled evenly.
+fn speed_trace(c: &Cycle) -> Vec<(f64, f64)> {
+    let n = 600;
+    let d = c.duration_s();
+    let mut hint = 0;
+    (0..=n)
+        .map(|i| {
+            let t = d * i as f64 / n as f64;
+            let s = c.sample(t, hint);
+            hint = s.index;
+            (t, s.speed_mps)
+        })
+        .collect()
+}
+
+fn round(x: f64, q: f64) -> f64 {
+    (x / q).round() * q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn app() -> App {
+        let c = cycle::load("lap", Path::new(".")).unwrap();
+        App::new(Config::default(), c, Path::new("cycles")).unwrap()
+    }
+
+    #[test]
+    fn key_actions_change_the_engine_settings() {
+        let mut a = app();
+        a.handle(Action::ToggleAc);
+        assert!(!a.engine.model.cfg.hvac.ac);
+        a.handle(Action::ToggleRecirc);
+        assert!(a.engine.model.cfg.hvac.recirc);
+        a.handle(Action::FanUp);
+        assert!((a.engine.model.cfg.hvac.fan_kg_s - 0.07).abs() < 1e-12);
+        a.handle(Action::HeatUp);
+        assert!((a.engine.model.cfg.hvac.heat - 0.1).abs() < 1e-12);
+        a.handle(Action::AmbientDown);
+        assert_eq!(a.engine.model.cfg.ambient.t_c, 29.0);
+        a.handle(Action::RhUp);
+        assert!((a.engine.model.cfg.ambient.rh - 0.55).abs() < 1e-12);
+        a.handle(Action::Mode);
+        assert_eq!(a.engine.model.cfg.control.mode, ControlMode::Auto);
+        a.handle(Action::Convection);
+        assert_ne!(
+            a.engine.model.cfg.convection.model,
+            ConvectionModel::FlatPlate
+        );
+        // Select the set-point (the last control) and raise it.
+        a.handle(Action::SelectPrev);
+        a.handle(Action::Increase);
+        assert_eq!(a.engine.model.cfg.control.setpoint_c, 22.5);
+        // The fan never goes past the hardware.
+        for _ in 0..30 {
+            a.handle(Action::FanUp);
+        }
+        assert_eq!(
+            a.engine.model.cfg.hvac.fan_kg_s,
+            a.engine.model.cfg.hvac.fan_max_kg_s
+        );
+    }
+
+    #[test]
+    fn ticks_follow_the_pacer_and_stop_at_the_end() {
+        let mut a = app();
+        let frame = Duration::from_nanos(33_333_333);
+        for _ in 0..30 {
+            a.tick(frame, frame);
+        }
+        assert_eq!(a.engine.steps(), 10);
+        a.handle(Action::Pause);
+        a.tick(Duration::from_secs(1), frame);
+        assert_eq!(a.engine.steps(), 10);
+        a.handle(Action::Step);
+        assert_eq!(a.engine.steps(), 11);
+        a.handle(Action::Pause);
+        a.pacer.speed = crate::tui::pacer::SPEEDS.len() - 1;
+        while a.summary.is_none() {
+            a.tick(frame, Duration::from_millis(50));
+        }
+        assert!(a.engine.finished());
+        let s = a.summary.as_ref().unwrap();
+        assert_eq!(s.duration_s, a.engine.end_s());
+        a.handle(Action::Restart);
+        assert_eq!(a.engine.steps(), 0);
+        assert!(a.summary.is_none());
+    }
+}

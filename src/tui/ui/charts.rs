@@ -1,0 +1,234 @@
+//! The charts: the cycle's speed trace with a cursor, temperatures, humidity and CO₂ over a
+//! moving window, and the psychrometric chart with the loop's states moving on it.
+
+use crate::physics::psychro;
+use crate::tui::app::{App, WINDOW_S};
+use crate::tui::theme::Theme;
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::canvas::{Canvas, Line as CLine, Points};
+use ratatui::widgets::{Axis, Block, Borders, Chart, Dataset, GraphType};
+
+fn ds(d: &[(f64, f64)], st: Style) -> Dataset<'_> {
+    Dataset::default()
+        .data(d)
+        .graph_type(GraphType::Line)
+        .marker(Marker::Braille)
+        .style(st)
+}
+
+fn block<'a>(title: Line<'a>) -> Block<'a> {
+    Block::default().borders(Borders::ALL).title(title)
+}
+
+fn bounds(series: &[&[(f64, f64)]], pad: f64) -> [f64; 2] {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in series {
+        for &(_, y) in s.iter() {
+            if y.is_finite() {
+                lo = lo.min(y);
+                hi = hi.max(y);
+            }
+        }
+    }
+    if !lo.is_finite() {
+        return [0.0, 1.0];
+    }
+    let span = (hi - lo).max(pad);
+    [lo - 0.1 * span, hi + 0.1 * span]
+}
+
+/// The whole cycle's speed with the current time marked.
+pub fn speed(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let s = app.signals();
+    let t = app.engine.time_s();
+    let vmax = app.trace.iter().map(|p| p.1).fold(1.0, f64::max);
+    let cursor = [(t, 0.0), (t, vmax)];
+    let title = Line::from(vec![
+        Span::styled(" speed ", th.title()),
+        Span::raw(format!(
+            "{:.1} m/s ({:.0} km/h) · {:.0} rpm · gear {} ",
+            s.speed_mps,
+            s.speed_mps * 3.6,
+            s.out.rpm,
+            s.gear
+        )),
+    ]);
+    let chart = Chart::new(vec![
+        Dataset::default()
+            .data(&app.trace)
+            .graph_type(GraphType::Line)
+            .marker(Marker::Braille)
+            .style(th.vent()),
+        Dataset::default()
+            .data(&cursor)
+            .graph_type(GraphType::Line)
+            .marker(Marker::Braille)
+            .style(th.alert()),
+    ])
+    .block(block(title))
+    .x_axis(
+        Axis::default()
+            .bounds([0.0, app.engine.end_s().max(1.0)])
+            .style(th.dim()),
+    )
+    .y_axis(Axis::default().bounds([0.0, vmax * 1.05]).style(th.dim()));
+    f.render_widget(chart, area);
+}
+
+fn window(app: &App) -> [f64; 2] {
+    let t = app.history.back().map(|s| s.t_s).unwrap_or(0.0);
+    let lo = (t - WINDOW_S).max(0.0);
+    [lo, lo + WINDOW_S]
+}
+
+/// Cabin, vent and ambient temperature and the set-point.
+pub fn thermal(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let pick = |g: fn(&crate::tui::app::Sample) -> f64| -> Vec<(f64, f64)> {
+        app.history.iter().map(|s| (s.t_s, g(s))).collect()
+    };
+    let cabin = pick(|s| s.t_cabin_c);
+    let vent = pick(|s| s.t_vent_c);
+    let amb = pick(|s| s.t_amb_c);
+    let set = pick(|s| s.setpoint_c);
+    let sig = app.signals();
+    let title = Line::from(vec![
+        Span::styled(" °C ", th.title()),
+        Span::styled(format!("cabin {:.1} ", sig.t_cabin_c), th.cabin()),
+        Span::styled(format!("vent {:.1} ", sig.t_vent_c), th.vent()),
+        Span::styled(format!("amb {:.1} ", sig.out.t_amb_c), th.ambient()),
+        Span::styled(format!("set {:.1} ", sig.setpoint_c), th.setpoint()),
+    ]);
+    let y = bounds(&[&cabin, &vent, &amb, &set], 4.0);
+    let chart = Chart::new(vec![
+        ds(&amb, th.ambient()),
+        ds(&set, th.setpoint()),
+        ds(&vent, th.vent()),
+        ds(&cabin, th.cabin()),
+    ])
+    .block(block(title))
+    .x_axis(Axis::default().bounds(window(app)).style(th.dim()))
+    .y_axis(
+        Axis::default()
+            .bounds(y)
+            .labels([format!("{:.0}", y[0]), format!("{:.0}", y[1])])
+            .style(th.dim()),
+    );
+    f.render_widget(chart, area);
+}
+
+/// Cabin and vent relative humidity, with CO₂.
+pub fn humidity(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let cabin: Vec<(f64, f64)> = app
+        .history
+        .iter()
+        .map(|s| (s.t_s, 100.0 * s.rh_cabin))
+        .collect();
+    let vent: Vec<(f64, f64)> = app
+        .history
+        .iter()
+        .map(|s| (s.t_s, 100.0 * s.rh_vent.min(1.0)))
+        .collect();
+    let sig = app.signals();
+    let title = Line::from(vec![
+        Span::styled(" RH % ", th.title()),
+        Span::styled(format!("cabin {:.0} ", 100.0 * sig.rh_cabin), th.cabin()),
+        Span::styled(
+            format!("vent {:.0} ", 100.0 * sig.rh_vent.min(1.0)),
+            th.vent(),
+        ),
+        Span::raw(format!("· CO₂ {:.0} ppm ", sig.co2_ppm)),
+    ]);
+    let chart = Chart::new(vec![ds(&vent, th.vent()), ds(&cabin, th.cabin())])
+        .block(block(title))
+        .x_axis(Axis::default().bounds(window(app)).style(th.dim()))
+        .y_axis(
+            Axis::default()
+                .bounds([0.0, 100.0])
+                .labels(["0", "100"])
+                .style(th.dim()),
+        );
+    f.render_widget(chart, area);
+}
+
+/// The psychrometric chart: saturation and RH lines, and the ambient, evaporator-outlet,
+/// vent and cabin states.
+pub fn psychro_chart(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let p = app.engine.model.p_pa();
+    let sig = app.signals();
+    let o = &sig.out;
+    let amb = app.engine.model.ambient();
+    let states = [
+        ("A", amb.t_c, amb.w, th.ambient()),
+        ("E", o.evap_out.t_c, o.evap_out.w, th.evap()),
+        ("V", o.vent.t_c, o.vent.w, th.vent()),
+        ("C", sig.t_cabin_c, sig.w_cabin_kg_kg, th.cabin()),
+    ];
+    let (t_lo, t_hi, w_hi) = (-10.0, 50.0, 30.0);
+    let curves: Vec<(f64, Vec<(f64, f64)>)> = [1.0, 0.8, 0.6, 0.4, 0.2]
+        .iter()
+        .map(|&rh| {
+            let pts = (0..=60)
+                .map(|i| {
+                    let t = t_lo + i as f64 * (t_hi - t_lo) / 60.0;
+                    (t, (psychro::w_from_rh(t, rh, p) * 1e3).min(w_hi))
+                })
+                .collect();
+            (rh, pts)
+        })
+        .collect();
+    let title = Line::from(vec![
+        Span::styled(" psychrometric chart ", th.title()),
+        Span::raw("W g/kg vs T °C · "),
+        Span::styled("A", th.ambient()),
+        Span::raw("mbient "),
+        Span::styled("E", th.evap()),
+        Span::raw("vap "),
+        Span::styled("V", th.vent()),
+        Span::raw("ent "),
+        Span::styled("C", th.cabin()),
+        Span::raw("abin "),
+    ]);
+    let color = |s: Style| s.fg.unwrap_or(ratatui::style::Color::Reset);
+    let dim = color(th.dim());
+    let canvas = Canvas::default()
+        .block(block(title))
+        .marker(Marker::Braille)
+        .x_bounds([t_lo, t_hi])
+        .y_bounds([0.0, w_hi])
+        .paint(move |ctx| {
+            for (_, pts) in &curves {
+                for w in pts.windows(2) {
+                    ctx.draw(&CLine {
+                        x1: w[0].0,
+                        y1: w[0].1,
+                        x2: w[1].0,
+                        y2: w[1].1,
+                        color: dim,
+                    });
+                }
+            }
+            // Label each curve where it crosses its own height (spread so they do not collide).
+            for (k, (rh, pts)) in curves.iter().enumerate() {
+                let level = (0.9 - 0.15 * k as f64) * w_hi;
+                if let Some(q) = pts.iter().find(|q| q.1 >= level).or(pts.last()) {
+                    ctx.print(q.0 + 0.8, q.1.min(level), format!("{:.0}", rh * 100.0));
+                }
+            }
+            ctx.layer();
+            for (label, t, w, st) in states {
+                let pt = [(t, w * 1e3)];
+                ctx.draw(&Points {
+                    coords: &pt,
+                    color: color(st),
+                });
+                ctx.print(t + 0.8, w * 1e3 + 0.8, Span::styled(label, st));
+            }
+            ctx.print(t_lo, w_hi, format!("{w_hi:.0}"));
+            ctx.print(t_hi - 3.0, 0.0, format!("{t_hi:.0}"));
+        });
+    f.render_widget(canvas, area);
+}
