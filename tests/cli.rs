@@ -467,3 +467,12 @@ fn ctrl_c_flushes_what_ran() {
     let dur = s["duration_s"].as_f64().unwrap();
     assert!(dur > 50.0 && dur < 1369.0, "{dur}");
 }
+
+#[test]
+fn the_workbench_without_a_terminal_points_to_play() {
+    let d = tmp("notty");
+    let o = cabin(&d, &["tui"]);
+    fails_with(&o, &["needs a terminal", "cabin play"]);
+    let o = cabin(&d, &[]);
+    fails_with(&o, &["needs a terminal", "cabin play"]);
+}

@@ -1,0 +1,155 @@
+//! The real binary in a real terminal (tmux): keys change what a person sees, and the
+//! terminal comes back restored after `q` and after SIGTERM. tmux must be installed
+//! (`.ci/run` installs it).
+
+use std::process::Command;
+use std::thread::sleep;
+use std::time::{Duration, Instant};
+
+struct Tmux {
+    socket: String,
+}
+
+impl Tmux {
+    fn new(name: &str, cmd: &str) -> Tmux {
+        let socket = format!("cabin-{name}-{}", std::process::id());
+        let t = Tmux { socket };
+        let ok = t.run(&["new-session", "-d", "-s", "s", "-x", "100", "-y", "30", cmd]);
+        assert!(
+            ok.status.success(),
+            "tmux new-session: {}",
+            String::from_utf8_lossy(&ok.stderr)
+        );
+        t
+    }
+
+    fn run(&self, args: &[&str]) -> std::process::Output {
+        Command::new("tmux")
+            .arg("-L")
+            .arg(&self.socket)
+            .args(args)
+            .output()
+            .expect("tmux is installed")
+    }
+
+    fn screen(&self) -> String {
+        String::from_utf8_lossy(&self.run(&["capture-pane", "-p", "-t", "s"]).stdout).into_owned()
+    }
+
+    fn keys(&self, k: &str) {
+        self.run(&["send-keys", "-t", "s", k]);
+    }
+
+    fn format(&self, f: &str) -> String {
+        String::from_utf8_lossy(&self.run(&["display-message", "-p", "-t", "s", f]).stdout)
+            .trim()
+            .to_string()
+    }
+
+    /// Wait until the screen satisfies `ok`, up to 10 s.
+    fn wait(&self, what: &str, ok: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let s = self.screen();
+            if ok(&s) {
+                return s;
+            }
+            if start.elapsed() > Duration::from_secs(10) {
+                panic!("timed out waiting for {what}; the screen:\n{s}");
+            }
+            sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = self.run(&["kill-server"]);
+    }
+}
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_cabin")
+}
+
+#[test]
+fn keys_change_the_screen_and_q_restores_the_terminal() {
+    let t = Tmux::new(
+        "keys",
+        &format!(
+            "cd {} && {} tui --cycle udds; echo CABIN-EXITED-$?; sleep 30",
+            env!("CARGO_MANIFEST_DIR"),
+            bin()
+        ),
+    );
+    t.wait("the workbench", |s| {
+        s.contains("heat balance") && s.contains("running")
+    });
+    assert_eq!(
+        t.format("#{alternate_on}"),
+        "1",
+        "the workbench uses the alternate screen"
+    );
+    t.keys("a");
+    t.wait("AC off", |s| s.contains("AC         off"));
+    t.keys("F");
+    t.wait("the fan raised", |s| s.contains("0.070 kg/s"));
+    t.keys("Space");
+    let paused = t.wait("paused", |s| s.contains("paused"));
+    assert!(
+        paused.contains("hvac.fan_kg_s = 0.07") || paused.contains("0.070 kg/s"),
+        "{paused}"
+    );
+    // Paused means paused: simulated time stands still.
+    let time = |s: &str| {
+        s.lines()
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .find(|w| w.contains("/1369"))
+            .map(str::to_string)
+    };
+    let t1 = time(&paused);
+    sleep(Duration::from_millis(600));
+    assert_eq!(time(&t.screen()), t1);
+    t.keys("q");
+    let after = t.wait("the exit", |s| s.contains("CABIN-EXITED-0"));
+    assert!(
+        !after.contains("heat balance"),
+        "the workbench is still on screen:\n{after}"
+    );
+    assert_eq!(t.format("#{alternate_on}"), "0", "alternate screen left");
+    assert_eq!(t.format("#{cursor_flag}"), "1", "cursor shown again");
+}
+
+#[test]
+fn sigterm_restores_the_terminal_and_flushes_the_trace() {
+    let dir = std::env::temp_dir().join(format!("cabin-tmux-term-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("t.csv");
+    let t = Tmux::new(
+        "term",
+        &format!(
+            "{} tui --cycle hwfet --out {}; echo CABIN-EXITED-$?; sleep 30",
+            bin(),
+            csv.display()
+        ),
+    );
+    t.wait("the workbench", |s| s.contains("heat balance"));
+    sleep(Duration::from_millis(2500));
+    let shell = t.format("#{pane_pid}");
+    let child = Command::new("pgrep").args(["-P", &shell]).output().unwrap();
+    let pid = String::from_utf8_lossy(&child.stdout)
+        .lines()
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_string();
+    assert!(!pid.is_empty(), "no cabin process under the pane's shell");
+    Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+    t.wait("the exit", |s| s.contains("CABIN-EXITED-0"));
+    assert_eq!(t.format("#{alternate_on}"), "0");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.lines().count() >= 2, "the trace was flushed: {text}");
+    assert!(text.ends_with('\n'));
+}

@@ -1,0 +1,193 @@
+//! The workbench without a terminal: ratatui's TestBackend snapshots at 80×24 and 160×48,
+//! and the record → replay identity (a live session's recording, played back headless,
+//! gives the same trace byte for byte).
+//!
+//! Snapshots live in `tests/snapshots/`; `UPDATE_SNAPSHOTS=1 cargo test --release --test tui`
+//! rewrites them after an intended change (then look at the diff).
+
+use cabin::config::Config;
+use cabin::cycle;
+use cabin::play::{self, PlayOptions};
+use cabin::tui::app::App;
+use cabin::tui::keymap::{Action, Keymap};
+use cabin::tui::theme::Theme;
+use cabin::tui::ui;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+fn app() -> App {
+    let c = cycle::load("lap", Path::new("cycles")).unwrap();
+    App::new(Config::default(), c, Path::new("cycles")).unwrap()
+}
+
+/// The screen as text, one line per row.
+fn render(app: &App, w: u16, h: u16) -> String {
+    let keys = Keymap::new(&BTreeMap::new()).unwrap();
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| ui::draw(f, app, &keys, &Theme { color: false }))
+        .unwrap();
+    let buf = t.backend().buffer().clone();
+    let mut out = String::new();
+    for y in 0..h {
+        for x in 0..w {
+            out.push_str(buf[(x, y)].symbol());
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn snapshot(name: &str, screen: &str) {
+    let p = PathBuf::from("tests/snapshots").join(format!("{name}.txt"));
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(&p, screen).unwrap();
+        return;
+    }
+    let want = std::fs::read_to_string(&p)
+        .unwrap_or_else(|_| panic!("no snapshot {}: run with UPDATE_SNAPSHOTS=1", p.display()));
+    if want != screen {
+        panic!(
+            "{name} differs from {}:\n--- want\n{want}\n--- got\n{screen}",
+            p.display()
+        );
+    }
+}
+
+/// Forty simulated seconds into the lap with the AC off and the fan raised.
+fn session() -> App {
+    let mut a = app();
+    for _ in 0..200 {
+        a.step_once();
+    }
+    a.handle(Action::ToggleAc);
+    a.handle(Action::FanUp);
+    for _ in 0..200 {
+        a.step_once();
+    }
+    a
+}
+
+#[test]
+fn main_screen_80x24_and_160x48() {
+    let a = session();
+    let small = render(&a, 80, 24);
+    assert!(
+        small.contains("heat balance")
+            && small.contains("AC         off")
+            && small.contains("0.070 kg/s"),
+        "{small}"
+    );
+    assert!(small.contains("40.0/112 s"), "{small}");
+    snapshot("main_80x24", &small);
+    let big = render(&a, 160, 48);
+    // The larger screen shows both the temperature and the humidity charts.
+    assert!(big.contains("RH %") && big.contains("°C cabin"), "{big}");
+    snapshot("main_160x48", &big);
+}
+
+#[test]
+fn help_popup_lists_every_action() {
+    let mut a = session();
+    a.handle(Action::Help);
+    for (w, h, name) in [(80, 24, "help_80x24"), (160, 48, "help_160x48")] {
+        let s = render(&a, w, h);
+        for d in [
+            "pause / resume",
+            "AC on / off",
+            "psychrometric chart",
+            "record a script on/off",
+            "quit",
+        ] {
+            assert!(s.contains(d), "{name} lacks `{d}`:\n{s}");
+        }
+        snapshot(name, &s);
+    }
+}
+
+#[test]
+fn psychrometric_view() {
+    let mut a = session();
+    a.handle(Action::Psychro);
+    for (w, h, name) in [(80, 24, "psychro_80x24"), (160, 48, "psychro_160x48")] {
+        let s = render(&a, w, h);
+        assert!(s.contains("psychrometric chart"), "{s}");
+        snapshot(name, &s);
+    }
+}
+
+#[test]
+fn too_small_says_so() {
+    let s = render(&app(), 60, 20);
+    assert!(
+        s.contains("terminal too small") && s.contains("need 80×24, have 60×20"),
+        "{s}"
+    );
+}
+
+#[test]
+fn end_of_cycle_shows_the_summary() {
+    let mut a = app();
+    while a.step_once() {}
+    let s = render(&a, 160, 48);
+    assert!(
+        s.contains("end of cycle") && s.contains("fuel for hvac"),
+        "{s}"
+    );
+    let sum = a.summary.as_ref().unwrap();
+    assert_eq!(sum.steps, a.engine.steps());
+}
+
+/// A live session recorded, then replayed by `play --script` with the same cycle and config:
+/// identical trace.
+#[test]
+fn record_then_replay_is_identical() {
+    let dir = std::env::temp_dir().join(format!("cabin-tui-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (live_csv, script, replay_csv) = (
+        dir.join("live.csv"),
+        dir.join("session.toml"),
+        dir.join("replay.csv"),
+    );
+    let mut a = app();
+    a.stream_csv(&live_csv, 1.0).unwrap();
+    a.record_to(&script);
+    let plan: [(u64, &[Action]); 5] = [
+        (137, &[Action::ToggleRecirc]),
+        (300, &[Action::FanUp, Action::FanUp]),
+        (451, &[Action::Mode]),
+        (600, &[Action::AmbientUp, Action::RhDown]),
+        (777, &[Action::Convection, Action::HeatUp]),
+    ];
+    let mut k = 0;
+    loop {
+        if k < plan.len() && a.engine.steps() == plan[k].0 {
+            for act in plan[k].1 {
+                a.handle(*act);
+            }
+            k += 1;
+        }
+        if !a.step_once() {
+            break;
+        }
+    }
+    assert_eq!(k, plan.len());
+    a.close().unwrap();
+    let text = std::fs::read_to_string(&script).unwrap();
+    assert_eq!(text.matches("[[at]]").count(), 8, "{text}");
+    let opts = PlayOptions {
+        cycle: "lap".into(),
+        script: Some(script.clone()),
+        out: Some(replay_csv.clone()),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    play::run(&opts, &AtomicBool::new(false)).unwrap();
+    let live = std::fs::read(&live_csv).unwrap();
+    let replay = std::fs::read(&replay_csv).unwrap();
+    assert!(live.len() > 1000);
+    assert!(live == replay, "live and replayed traces differ");
+}
