@@ -476,3 +476,18 @@ fn the_workbench_without_a_terminal_points_to_play() {
     let o = cabin(&d, &[]);
     fails_with(&o, &["needs a terminal", "cabin play"]);
 }
+
+#[test]
+fn duplicate_key_bindings_are_rejected() {
+    let d = tmp("keys");
+    fs::write(d.join("k.toml"), "[tui.keys]\npause = [\"a\"]\n").unwrap();
+    fails_with(
+        &cabin(&d, &["tui", "--config", "k.toml"]),
+        &["`a`", "pause", "toggle_ac"],
+    );
+    fs::write(d.join("u.toml"), "[tui.keys]\nwarp = [\"x\"]\n").unwrap();
+    fails_with(
+        &cabin(&d, &["tui", "--config", "u.toml"]),
+        &["tui.keys.warp", "no such action"],
+    );
+}

@@ -153,3 +153,40 @@ fn sigterm_restores_the_terminal_and_flushes_the_trace() {
     assert!(text.lines().count() >= 2, "the trace was flushed: {text}");
     assert!(text.ends_with('\n'));
 }
+
+#[test]
+fn a_hang_up_ends_the_session() {
+    // Killing the terminal's server hangs up the pty, as an SSH drop does.
+    let t = Tmux::new("hup", &format!("{} tui --cycle us06; sleep 30", bin()));
+    t.wait("the workbench", |s| s.contains("heat balance"));
+    let shell = t.format("#{pane_pid}");
+    let child = Command::new("pgrep").args(["-P", &shell]).output().unwrap();
+    let pid = String::from_utf8_lossy(&child.stdout)
+        .lines()
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_string();
+    assert!(!pid.is_empty());
+    t.run(&["kill-server"]);
+    let start = Instant::now();
+    loop {
+        // Gone, or a zombie waiting for its (dead) parent to be replaced by init.
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+        let state = stat
+            .rsplit(')')
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .next()
+            .unwrap_or("");
+        if stat.is_empty() || state == "Z" {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(5),
+            "cabin {pid} still running after the hang-up: {stat}"
+        );
+        sleep(Duration::from_millis(100));
+    }
+}

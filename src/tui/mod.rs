@@ -14,6 +14,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::{Duration, Instant};
 use theme::Theme;
 
@@ -34,6 +35,9 @@ pub struct TuiOptions {
 /// Run the workbench until the user quits (or a signal says so). The terminal is restored on
 /// every way out, and the trace and recording are flushed.
 pub fn run(opts: &TuiOptions) -> Result<(), String> {
+    let cfg = crate::play::build_config(&opts.configs, &opts.sets)?;
+    let keys = Keymap::new(&cfg.tui.keys)?;
+    let cycle = crate::play::load_cycle(&opts.cycle, &opts.cycles_dir, 1)?;
     if !std::io::stdout().is_terminal() {
         return Err(
             "the workbench needs a terminal; for a headless run use `cabin play --cycle NAME` \
@@ -41,9 +45,6 @@ pub fn run(opts: &TuiOptions) -> Result<(), String> {
                 .into(),
         );
     }
-    let cfg = crate::play::build_config(&opts.configs, &opts.sets)?;
-    let keys = Keymap::new(&cfg.tui.keys)?;
-    let cycle = crate::play::load_cycle(&opts.cycle, &opts.cycles_dir, 1)?;
     let mut app = App::new(cfg, cycle, &opts.cycles_dir)?;
     if let Some(p) = &opts.out {
         app.stream_csv(
@@ -67,10 +68,17 @@ pub fn run(opts: &TuiOptions) -> Result<(), String> {
     // ratatui's init installs a panic hook that restores the terminal first.
     let mut terminal = ratatui::try_init().map_err(|e| format!("terminal: {e}"))?;
     let theme = Theme::from_env();
-    let result = event_loop(&mut terminal, &mut app, &keys, &theme, &stop);
+    // A panic restores the terminal (ratatui's hook) and still flushes the trace and the
+    // recording before it carries on.
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        event_loop(&mut terminal, &mut app, &keys, &theme, &stop)
+    }));
     ratatui::restore();
     let closed = app.close();
-    result.and(closed)
+    match result {
+        Ok(r) => r.and(closed),
+        Err(panic) => std::panic::resume_unwind(panic),
+    }
 }
 
 fn event_loop(
@@ -80,8 +88,20 @@ fn event_loop(
     theme: &Theme,
     stop: &AtomicBool,
 ) -> Result<(), String> {
+    // Terminal events come from a reader thread, so a hung-up terminal (an SSH drop) cannot
+    // hold the loop inside a blocking read: the loop still sees the SIGHUP flag and leaves.
+    let (tx, events) = mpsc::channel();
+    std::thread::spawn(move || {
+        while let Ok(ev) = event::read() {
+            if tx.send(ev).is_err() {
+                break;
+            }
+        }
+    });
     let mut last = Instant::now();
     let mut last_draw = Instant::now() - FRAME;
+    // Frames tick at FRAME intervals; between them the loop sleeps in `poll`.
+    let mut next_tick = Instant::now();
     loop {
         if app.dirty && last_draw.elapsed() >= FRAME {
             terminal
@@ -90,43 +110,50 @@ fn event_loop(
             app.dirty = false;
             last_draw = Instant::now();
         }
-        // Sleep until the next frame is due; when nothing runs, wait for a key (waking now and
-        // then only to notice a signal): no busy loop while paused.
+        // Sleep until the next tick (or the next allowed draw); when nothing runs, wait for a
+        // key, waking now and then only to notice a signal: no busy loop while paused.
         let idle = app.pacer.paused || app.summary.is_some() || app.picker.is_some();
-        let timeout = if idle && !app.dirty {
-            Duration::from_millis(250)
+        let now = Instant::now();
+        let mut wake = if idle {
+            now + Duration::from_millis(250)
         } else {
-            FRAME.saturating_sub(last_draw.elapsed())
+            next_tick
         };
-        if event::poll(timeout).map_err(|e| e.to_string())? {
-            loop {
-                match event::read().map_err(|e| e.to_string())? {
-                    Event::Key(k) if k.kind != KeyEventKind::Release => {
-                        // Ctrl-C always quits, whatever is open or remapped.
-                        if k.code == KeyCode::Char('c')
-                            && k.modifiers.contains(KeyModifiers::CONTROL)
-                        {
-                            return Ok(());
-                        }
-                        if let Some(a) = keys.action(k) {
-                            app.handle(a);
-                        }
+        if app.dirty {
+            wake = wake.min(last_draw + FRAME);
+        }
+        let mut next = events.recv_timeout(wake.saturating_duration_since(now));
+        loop {
+            match next {
+                Ok(Event::Key(k)) if k.kind != KeyEventKind::Release => {
+                    // Ctrl-C always quits, whatever is open or remapped.
+                    if k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL) {
+                        return Ok(());
                     }
-                    Event::Resize(_, _) => app.dirty = true,
-                    _ => {}
+                    if let Some(a) = keys.action(k) {
+                        app.handle(a);
+                    }
                 }
-                if !event::poll(Duration::ZERO).map_err(|e| e.to_string())? {
-                    break;
-                }
+                Ok(Event::Resize(_, _)) => app.dirty = true,
+                Ok(_) => {}
+                Err(RecvTimeoutError::Timeout) => break,
+                // The terminal is gone (read failed): leave as on a hang-up.
+                Err(RecvTimeoutError::Disconnected) => return Ok(()),
             }
+            next = events.recv_timeout(Duration::ZERO);
         }
         if app.quit || stop.load(Ordering::Relaxed) {
             return Ok(());
         }
         let now = Instant::now();
-        let wall = now - last;
-        last = now;
-        // "max" gets most of a frame; what is left draws.
-        app.tick(wall, FRAME.mul_f64(0.7));
+        if idle {
+            last = now;
+            next_tick = now;
+        } else if now >= next_tick {
+            // "max" gets most of a frame; what is left draws.
+            app.tick(now - last, FRAME.mul_f64(0.7));
+            last = now;
+            next_tick = (next_tick + FRAME).max(now);
+        }
     }
 }
