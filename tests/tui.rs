@@ -191,3 +191,23 @@ fn record_then_replay_is_identical() {
     assert!(live.len() > 1000);
     assert!(live == replay, "live and replayed traces differ");
 }
+
+/// The end-of-cycle summary has the numbers `play --summary` gives for the same run.
+#[test]
+fn end_summary_equals_play() {
+    let mut a = app();
+    while a.step_once() {}
+    let live = serde_json::to_value(a.summary.as_ref().unwrap()).unwrap();
+    let opts = PlayOptions {
+        cycle: "lap".into(),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    let r = play::run(&opts, &AtomicBool::new(false)).unwrap();
+    let mut played = serde_json::to_value(&r.summary).unwrap();
+    let mut live = live;
+    for v in [&mut live, &mut played] {
+        v.as_object_mut().unwrap().remove("wall_s");
+    }
+    assert_eq!(live, played);
+}

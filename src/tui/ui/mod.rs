@@ -63,9 +63,23 @@ pub fn draw(f: &mut Frame, app: &App, keys: &Keymap, th: &Theme) {
     } else {
         charts::thermal(f, charts, app, th);
     }
-    let [loads, dash] = Layout::vertical([Constraint::Length(12), Constraint::Min(9)]).areas(right);
-    panels::loads(f, loads, app, th);
-    panels::dashboard(f, dash, app, th);
+    if big {
+        // Room for the psychrometric chart beside everything else.
+        let [loads, dash, psy] = Layout::vertical([
+            Constraint::Length(12),
+            Constraint::Length(9),
+            Constraint::Min(8),
+        ])
+        .areas(right);
+        panels::loads(f, loads, app, th);
+        panels::dashboard(f, dash, app, th);
+        charts::psychro_chart(f, psy, app, th);
+    } else {
+        let [loads, dash] =
+            Layout::vertical([Constraint::Length(12), Constraint::Min(9)]).areas(right);
+        panels::loads(f, loads, app, th);
+        panels::dashboard(f, dash, app, th);
+    }
 
     if app.help {
         help(f, area, keys, th);
