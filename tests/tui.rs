@@ -84,8 +84,18 @@ fn main_screen_80x24_and_160x48() {
     assert!(small.contains("40.0/112 s"), "{small}");
     snapshot("main_80x24", &small);
     let big = render(&a, 160, 48);
-    // The larger screen shows both the temperature and the humidity charts.
-    assert!(big.contains("RH %") && big.contains("°C cabin"), "{big}");
+    // The larger screen shows the temperature, humidity and CO₂ charts and the psychrometric one.
+    assert!(
+        big.contains("RH %") && big.contains("°C cabin") && big.contains("CO₂ ppm"),
+        "{big}"
+    );
+    assert!(big.contains("psychrometric chart"), "{big}");
+    // The small one cycles through them.
+    let mut a = a;
+    a.handle(Action::NextChart);
+    assert!(render(&a, 80, 24).contains("RH %"));
+    a.handle(Action::NextChart);
+    assert!(render(&a, 80, 24).contains("CO₂ ppm"));
     snapshot("main_160x48", &big);
 }
 

@@ -66,7 +66,8 @@ pub struct App {
     pub pacer: Pacer,
     pub selected: usize,
     pub psychro: bool,
-    pub humidity: bool,
+    /// Which chart the small screen shows: temperatures, humidity, CO₂.
+    pub chart: usize,
     pub help: bool,
     /// The cycle picker: names and the highlighted row.
     pub picker: Option<(Vec<String>, usize)>,
@@ -101,7 +102,7 @@ impl App {
             pacer: Pacer::default(),
             selected: 0,
             psychro: false,
-            humidity: false,
+            chart: 0,
             help: false,
             picker: None,
             history: VecDeque::new(),
@@ -381,7 +382,7 @@ impl App {
                 self.set(Setting::Mode(all[(i + 1) % all.len()]));
             }
             Action::Psychro => self.psychro = !self.psychro,
-            Action::Humidity => self.humidity = !self.humidity,
+            Action::NextChart => self.chart = (self.chart + 1) % 3,
             Action::Record => {
                 if self.recording {
                     self.recording = false;

@@ -30,7 +30,7 @@ pub enum Action {
     Convection,
     Mode,
     Psychro,
-    Humidity,
+    NextChart,
     Record,
     Help,
 }
@@ -146,10 +146,10 @@ pub const TABLE: [(Action, &str, &[&str], &str, bool); 27] = [
         true,
     ),
     (
-        Action::Humidity,
-        "humidity",
+        Action::NextChart,
+        "next_chart",
         &["v"],
-        "temp. / humidity chart",
+        "temperature/RH/CO₂ chart",
         false,
     ),
     (

@@ -120,7 +120,7 @@ pub fn thermal(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     f.render_widget(chart, area);
 }
 
-/// Cabin and vent relative humidity, with CO₂.
+/// Cabin and vent relative humidity.
 pub fn humidity(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let cabin: Vec<(f64, f64)> = app
         .history
@@ -149,6 +149,31 @@ pub fn humidity(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
             Axis::default()
                 .bounds([0.0, 100.0])
                 .labels(["0", "100"])
+                .style(th.dim()),
+        );
+    f.render_widget(chart, area);
+}
+
+/// Cabin CO₂ over the window, with the ambient level.
+pub fn co2(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let cabin: Vec<(f64, f64)> = app.history.iter().map(|s| (s.t_s, s.co2_ppm)).collect();
+    let amb_ppm = app.engine.model.cfg.ambient.co2_ppm;
+    let w = window(app);
+    let amb = [(w[0], amb_ppm), (w[1], amb_ppm)];
+    let y = bounds(&[&cabin, &amb], 100.0);
+    let sig = app.signals();
+    let title = Line::from(vec![
+        Span::styled(" CO₂ ppm ", th.title()),
+        Span::styled(format!("cabin {:.0} ", sig.co2_ppm), th.cabin()),
+        Span::styled(format!("ambient {amb_ppm:.0} "), th.ambient()),
+    ]);
+    let chart = Chart::new(vec![ds(&amb, th.ambient()), ds(&cabin, th.cabin())])
+        .block(block(title))
+        .x_axis(Axis::default().bounds(w).style(th.dim()))
+        .y_axis(
+            Axis::default()
+                .bounds(y)
+                .labels([format!("{:.0}", y[0]), format!("{:.0}", y[1])])
                 .style(th.dim()),
         );
     f.render_widget(chart, area);

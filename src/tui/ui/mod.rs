@@ -54,14 +54,21 @@ pub fn draw(f: &mut Frame, app: &App, keys: &Keymap, th: &Theme) {
     if app.psychro {
         charts::psychro_chart(f, charts, app, th);
     } else if big {
-        let [a, b] = Layout::vertical([Constraint::Percentage(55), Constraint::Percentage(45)])
-            .areas(charts);
+        let [a, b, c] = Layout::vertical([
+            Constraint::Percentage(44),
+            Constraint::Percentage(28),
+            Constraint::Percentage(28),
+        ])
+        .areas(charts);
         charts::thermal(f, a, app, th);
         charts::humidity(f, b, app, th);
-    } else if app.humidity {
-        charts::humidity(f, charts, app, th);
+        charts::co2(f, c, app, th);
     } else {
-        charts::thermal(f, charts, app, th);
+        match app.chart {
+            0 => charts::thermal(f, charts, app, th),
+            1 => charts::humidity(f, charts, app, th),
+            _ => charts::co2(f, charts, app, th),
+        }
     }
     if big {
         // Room for the psychrometric chart beside everything else.
