@@ -6,7 +6,7 @@ use crate::cycle::route::{Pose, Route};
 use crate::cycle::{Cycle, CycleSample};
 use crate::physics::control::ControlMode;
 use crate::physics::economy;
-use crate::physics::model::{Kinematics, Model, StepOut};
+use crate::physics::model::{Applied, Kinematics, Model, StepOut};
 use crate::physics::psychro;
 use crate::physics::vehicle::Powertrain;
 use crate::settings::Setting;
@@ -195,37 +195,31 @@ impl Engine {
     }
 }
 
-fn accumulate(tot: &mut Totals, o: &StepOut, dt: f64, t: f64, setpoint_c: f64) {
-    {
-        let loads = [
-            o.q_met_w, o.q_dir_w, o.q_dif_w, o.q_ref_w, o.q_amb_w, o.q_exh_w, o.q_eng_w, o.q_ven_w,
-            o.q_hvac_w, o.q_tot_w,
-        ];
-        for (acc, q) in tot.loads_j.iter_mut().zip(loads) {
-            *acc += q * dt;
-        }
-        tot.evap_j += o.q_evap_w * dt;
-        tot.compressor_j += o.p_compressor_w * dt;
-        tot.blower_j += o.p_blower_w * dt;
-        tot.heater_j += o.q_heater_w * dt;
-        tot.heater_elec_j += o.p_heater_w * dt;
-        tot.condensate_kg += o.condensate_kg_s * dt;
-        tot.fuel_hvac_kg += o.fuel_hvac_kg_s * dt;
-        tot.hvac_battery_j += o.p_hvac_battery_w * dt;
-        tot.drive_battery_j += o.p_drive_battery_w * dt;
-        tot.wheel_pos_j += o.p_wheel_w.max(0.0) * dt;
-        tot.residual_energy_j += o.residual_energy_j;
-        tot.residual_energy_max_j = tot.residual_energy_max_j.max(o.residual_energy_j.abs());
-        tot.residual_water_kg += o.residual_water_kg;
-        tot.residual_water_max_kg = tot.residual_water_max_kg.max(o.residual_water_kg.abs());
-        tot.residual_co2_kg += o.residual_co2_kg;
-        tot.residual_co2_max_kg = tot.residual_co2_max_kg.max(o.residual_co2_kg.abs());
-        tot.throughput_j += o.throughput_energy_j;
-        tot.t_cabin_max_c = tot.t_cabin_max_c.max(o.t_cabin_c);
-        tot.t_cabin_sum_c_s += o.t_cabin_c * dt;
-        if tot.time_to_comfort_s.is_none() && (o.t_cabin_c - setpoint_c).abs() <= 1.0 {
-            tot.time_to_comfort_s = Some(t);
-        }
+fn accumulate(tot: &mut Totals, o: &Applied, dt: f64, t: f64, setpoint_c: f64) {
+    for (acc, q) in tot.loads_j.iter_mut().zip(o.loads_w) {
+        *acc += q * dt;
+    }
+    tot.evap_j += o.q_evap_w * dt;
+    tot.compressor_j += o.p_compressor_w * dt;
+    tot.blower_j += o.p_blower_w * dt;
+    tot.heater_j += o.q_heater_w * dt;
+    tot.heater_elec_j += o.p_heater_w * dt;
+    tot.condensate_kg += o.condensate_kg_s * dt;
+    tot.fuel_hvac_kg += o.fuel_hvac_kg_s * dt;
+    tot.hvac_battery_j += o.p_hvac_battery_w * dt;
+    tot.drive_battery_j += o.p_drive_battery_w * dt;
+    tot.wheel_pos_j += o.p_wheel_w.max(0.0) * dt;
+    tot.residual_energy_j += o.residual_energy_j;
+    tot.residual_energy_max_j = tot.residual_energy_max_j.max(o.residual_energy_j.abs());
+    tot.residual_water_kg += o.residual_water_kg;
+    tot.residual_water_max_kg = tot.residual_water_max_kg.max(o.residual_water_kg.abs());
+    tot.residual_co2_kg += o.residual_co2_kg;
+    tot.residual_co2_max_kg = tot.residual_co2_max_kg.max(o.residual_co2_kg.abs());
+    tot.throughput_j += o.throughput_energy_j;
+    tot.t_cabin_max_c = tot.t_cabin_max_c.max(o.t_cabin_c);
+    tot.t_cabin_sum_c_s += o.t_cabin_c * dt;
+    if tot.time_to_comfort_s.is_none() && (o.t_cabin_c - setpoint_c).abs() <= 1.0 {
+        tot.time_to_comfort_s = Some(t);
     }
 }
 

@@ -104,7 +104,8 @@ pub(super) fn eval(
     irr: &[[f64; 3]; N_SURF],
     gear: usize,
     h_o: f64,
-) -> Eval {
+    dst: &mut Eval,
+) {
     let inv_h_o = 1.0 / h_o;
     let t_c = t_from_h(s.h_cabin_j_kg, s.w_cabin);
     let amb = d.amb;
@@ -304,84 +305,97 @@ pub(super) fn eval(
     let water_boundary = m_out * amb.w - m_out * s.w_cabin + d.moisture_kg_s - cond;
     let co2_boundary = m_out * d.c_amb - m_out * s.c_co2 + d.co2_kg_s;
 
-    let out = StepOut {
-        t_amb_c: amb.t_c,
-        h_out_w_m2k: h_o,
-        q_met_w: d.q_met_w,
-        q_dir_w: q_dir,
-        q_dif_w: q_dif,
-        q_ref_w: q_ref,
-        q_amb_w: q_amb,
-        q_exh_w: q_exh,
-        q_eng_w: q_eng,
-        q_ven_w: q_ven,
-        q_ven_sens_w: q_ven_sens,
-        q_hvac_w: q_hvac,
-        q_hvac_fresh_w: q_hvac_fresh,
-        q_tot_w: q_tot,
-        vent,
-        evap_out,
-        ac: ac_on,
-        infiltration_kg_s: m_inf,
-        q_evap_w: q_evap,
-        condensate_kg_s: cond,
-        q_heater_w: q_heater,
-        p_compressor_w: p_comp,
-        p_blower_w: p_blower,
-        p_heater_w: p_heater_elec,
-        fuel_hvac_kg_s: fuel,
-        p_hvac_battery_w: p_hvac_bat,
-        p_wheel_w: p_wheel,
-        p_drive_battery_w: p_drive_bat,
-        rpm,
-        ..Default::default()
-    };
-    Eval {
-        rates,
-        out,
-        boundary: [boundary, water_boundary, co2_boundary],
-        throughput_w: q_out_sum.abs() + abs_sum + q_in_sum.abs() + q_air.abs(),
+    let o = &mut dst.out;
+    macro_rules! set {
+        ($($f:ident = $v:expr),* $(,)?) => { $( o.$f = $v; )* };
     }
+    set!(
+        t_amb_c = amb.t_c,
+        h_out_w_m2k = h_o,
+        q_met_w = d.q_met_w,
+        q_dir_w = q_dir,
+        q_dif_w = q_dif,
+        q_ref_w = q_ref,
+        q_amb_w = q_amb,
+        q_exh_w = q_exh,
+        q_eng_w = q_eng,
+        q_ven_w = q_ven,
+        q_ven_sens_w = q_ven_sens,
+        q_hvac_w = q_hvac,
+        q_hvac_fresh_w = q_hvac_fresh,
+        q_tot_w = q_tot,
+        vent = vent,
+        evap_out = evap_out,
+        ac = ac_on,
+        infiltration_kg_s = m_inf,
+        q_evap_w = q_evap,
+        condensate_kg_s = cond,
+        q_heater_w = q_heater,
+        p_compressor_w = p_comp,
+        p_blower_w = p_blower,
+        p_heater_w = p_heater_elec,
+        fuel_hvac_kg_s = fuel,
+        p_hvac_battery_w = p_hvac_bat,
+        p_wheel_w = p_wheel,
+        p_drive_battery_w = p_drive_bat,
+        rpm = rpm,
+    );
+    dst.rates = rates;
+    dst.boundary = [boundary, water_boundary, co2_boundary];
+    dst.throughput_w = q_out_sum.abs() + abs_sum + q_in_sum.abs() + q_air.abs();
 }
 
-/// `wa a + wb b` of two evaluations' flows (what a step applied); states and flags from `a`.
-pub(super) fn combine_into(o: &mut StepOut, a: &StepOut, b: &StepOut, wa: f64, wb: f64) {
-    let m = |x: f64, y: f64| wa * x + wb * y;
-    let air = |x: Air, y: Air| Air {
-        t_c: m(x.t_c, y.t_c),
-        w: m(x.w, y.w),
-        h_j_kg: m(x.h_j_kg, y.h_j_kg),
-    };
-    o.clone_from(a);
-    macro_rules! avg {
-        ($($f:ident),*) => { $( o.$f = m(a.$f, b.$f); )* };
+/// The flows a step applied, weighted over its evaluations: what the run's totals integrate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Applied {
+    /// The nine loads and their sum, W, in the order of `engine::LOAD_NAMES`.
+    pub loads_w: [f64; 10],
+    pub q_evap_w: f64,
+    pub p_compressor_w: f64,
+    pub p_blower_w: f64,
+    pub q_heater_w: f64,
+    pub p_heater_w: f64,
+    pub condensate_kg_s: f64,
+    pub fuel_hvac_kg_s: f64,
+    pub p_hvac_battery_w: f64,
+    pub p_drive_battery_w: f64,
+    pub p_wheel_w: f64,
+    /// This step's conservation residuals: J, kg water, kg CO₂, and the heat that moved, J.
+    pub residual_energy_j: f64,
+    pub residual_water_kg: f64,
+    pub residual_co2_kg: f64,
+    pub throughput_energy_j: f64,
+    /// Cabin temperature at the step's start, °C.
+    pub t_cabin_c: f64,
+}
+
+impl Applied {
+    /// Set to `w` times an evaluation's flows (`add` more for a weighted sum).
+    pub(super) fn set(&mut self, o: &StepOut, w: f64) {
+        *self = Applied {
+            t_cabin_c: self.t_cabin_c,
+            ..Default::default()
+        };
+        self.add(o, w);
     }
-    avg!(
-        h_out_w_m2k,
-        q_dir_w,
-        q_dif_w,
-        q_ref_w,
-        q_amb_w,
-        q_exh_w,
-        q_eng_w,
-        q_ven_w,
-        q_ven_sens_w,
-        q_hvac_w,
-        q_hvac_fresh_w,
-        q_tot_w,
-        infiltration_kg_s,
-        q_evap_w,
-        condensate_kg_s,
-        q_heater_w,
-        p_compressor_w,
-        p_blower_w,
-        p_heater_w,
-        fuel_hvac_kg_s,
-        p_hvac_battery_w,
-        p_wheel_w,
-        p_drive_battery_w,
-        rpm
-    );
-    o.vent = air(a.vent, b.vent);
-    o.evap_out = air(a.evap_out, b.evap_out);
+
+    pub(super) fn add(&mut self, o: &StepOut, w: f64) {
+        let loads = [
+            o.q_met_w, o.q_dir_w, o.q_dif_w, o.q_ref_w, o.q_amb_w, o.q_exh_w, o.q_eng_w, o.q_ven_w,
+            o.q_hvac_w, o.q_tot_w,
+        ];
+        for (a, q) in self.loads_w.iter_mut().zip(loads) {
+            *a += w * q;
+        }
+        self.q_evap_w += w * o.q_evap_w;
+        self.p_compressor_w += w * o.p_compressor_w;
+        self.p_blower_w += w * o.p_blower_w;
+        self.q_heater_w += w * o.q_heater_w;
+        self.p_heater_w += w * o.p_heater_w;
+        self.condensate_kg_s += w * o.condensate_kg_s;
+        self.fuel_hvac_kg_s += w * o.fuel_hvac_kg_s;
+        self.p_hvac_battery_w += w * o.p_hvac_battery_w;
+        self.p_drive_battery_w += w * o.p_drive_battery_w;
+        self.p_wheel_w += w * o.p_wheel_w;
+    }
 }

@@ -14,7 +14,8 @@ use super::sun::{SunDay, SunState};
 use super::surface::{FACINGS, N_SURF, SurfaceConst};
 use super::vehicle::Powertrain;
 use crate::config::{Config, Integrator};
-use flux::{Eval, combine_into, eval, irradiance};
+pub use flux::Applied;
+use flux::{Eval, eval, irradiance};
 use memo::{HCache, Irradiance, SunKey, SunView};
 
 /// What the drive cycle and route give the model at one instant.
@@ -106,13 +107,8 @@ pub struct StepOut {
     pub p_drive_battery_w: f64,
     pub rpm: f64,
     pub wheel_loads_n: [f64; 4],
-    /// This step's conservation residuals: J, kg water, kg CO₂.
-    pub residual_energy_j: f64,
-    pub residual_water_kg: f64,
-    pub residual_co2_kg: f64,
     /// Stored energy, water and CO₂ after the step (for the run's relative residuals).
     pub stored_energy_j: f64,
-    pub throughput_energy_j: f64,
 }
 
 /// Constants derived from the config; rebuilt when a live setting changes.
@@ -151,7 +147,7 @@ pub struct Model {
     /// The flows at the state the last step started from (what a consumer shows).
     pub out: StepOut,
     /// The flows the last step applied (what totals integrate), with its residuals.
-    pub applied: StepOut,
+    pub applied: Applied,
     /// This step's and (AB2) the last step's evaluations; `cur` is where the next goes.
     evals: [Eval; 2],
     cur: usize,
@@ -260,7 +256,7 @@ impl Model {
             d,
             state,
             out: StepOut::default(),
-            applied: StepOut::default(),
+            applied: Applied::default(),
             evals: [Eval::default(), Eval::default()],
             cur: 0,
             have_prev: false,
@@ -414,7 +410,18 @@ impl Model {
         let h0 = self.h_cache.get(cfg, d.pr3, k0.speed_mps);
         let h1 = self.h_cache.get(cfg, d.pr3, k1.speed_mps);
         let cur = self.cur;
-        self.evals[cur] = eval(cfg, d, &self.state, k0, &cmd, ideal, &irr, gear, h0);
+        eval(
+            cfg,
+            d,
+            &self.state,
+            k0,
+            &cmd,
+            ideal,
+            &irr,
+            gear,
+            h0,
+            &mut self.evals[cur],
+        );
         // The fluxes applied this step: a weighted sum of conservative evaluations, so the
         // residuals stay at round-off whatever the weights.
         let (bound, throughput) = match cfg.sim.integrator {
@@ -422,10 +429,12 @@ impl Model {
                 let e1 = &self.evals[cur];
                 let mut pred = self.state.clone();
                 e1.rates.apply(&mut pred, dt);
-                let e2 = eval(cfg, d, &pred, k1, &cmd, ideal, &irr, gear, h1);
+                let mut e2 = Eval::default();
+                eval(cfg, d, &pred, k1, &cmd, ideal, &irr, gear, h1, &mut e2);
                 e1.rates.apply(&mut self.state, 0.5 * dt);
                 e2.rates.apply(&mut self.state, 0.5 * dt);
-                combine_into(&mut self.applied, &e1.out, &e2.out, 0.5, 0.5);
+                self.applied.set(&e1.out, 0.5);
+                self.applied.add(&e2.out, 0.5);
                 self.have_prev = false;
                 (
                     std::array::from_fn(|i| 0.5 * (e1.boundary[i] + e2.boundary[i]) * dt),
@@ -449,14 +458,15 @@ impl Model {
                 if use_prev {
                     e1.rates.apply(&mut self.state, 1.5 * dt);
                     e0.rates.apply(&mut self.state, -0.5 * dt);
-                    combine_into(&mut self.applied, &e1.out, &e0.out, 1.5, -0.5);
+                    self.applied.set(&e1.out, 1.5);
+                    self.applied.add(&e0.out, -0.5);
                     (
                         std::array::from_fn(|i| (1.5 * e1.boundary[i] - 0.5 * e0.boundary[i]) * dt),
                         (1.5 * e1.throughput_w - 0.5 * e0.throughput_w).abs() * dt,
                     )
                 } else {
                     e1.rates.apply(&mut self.state, dt);
-                    self.applied.clone_from(&e1.out);
+                    self.applied.set(&e1.out, 1.0);
                     (e1.boundary.map(|x| x * dt), e1.throughput_w * dt)
                 }
             }
@@ -482,13 +492,13 @@ impl Model {
         let stored = stored_energy(d, s);
         let m_da = d.m_da_kg;
         let wheels = cfg.vehicle.wheel_loads_n(k0.accel_mps2, k0.a_lat_mps2);
-        self.out.clone_from(&self.evals[cur].out);
-        for o in [&mut self.out, &mut self.applied] {
-            pre.write(o, gear);
-            o.wheel_loads_n = wheels;
-            o.stored_energy_j = stored;
-        }
+        let o = &mut self.evals[cur].out;
+        pre.write(o, gear);
+        o.wheel_loads_n = wheels;
+        o.stored_energy_j = stored;
+        self.out.clone_from(o);
         let a = &mut self.applied;
+        a.t_cabin_c = pre.t_cabin_c;
         a.residual_energy_j = (stored - e_before) - bound[0];
         a.residual_water_kg = m_da * (s.w_cabin - pre.w_cabin) - bound[1];
         a.residual_co2_kg = m_da * (s.c_co2 - pre.c_co2) - bound[2];
