@@ -9,6 +9,7 @@ pub mod engine;
 pub mod output;
 pub mod physics;
 pub mod play;
+pub mod report;
 pub mod script;
 pub mod settings;
 pub mod tui;

@@ -75,6 +75,31 @@ enum Cmd {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Run variants of one cycle side by side and show what differs (table, traces, figures).
+    Compare {
+        #[arg(long, default_value = "lap")]
+        cycle: String,
+        #[arg(long)]
+        config: Vec<PathBuf>,
+        /// Applied to every variant, before its own overrides.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Variant A: `KEY=VALUE,KEY=VALUE…` (empty: the defaults).
+        #[arg(long, value_name = "KEY=VALUE,...")]
+        a: Option<String>,
+        /// Variant B.
+        #[arg(long, value_name = "KEY=VALUE,...")]
+        b: Option<String>,
+        /// More variants: `NAME:KEY=VALUE,…` (repeatable).
+        #[arg(long = "variant", value_name = "NAME:KEY=VALUE,...")]
+        variants: Vec<String>,
+        /// Times for the cabin temperature and RH rows, s (default: quarter points).
+        #[arg(long, value_delimiter = ',')]
+        at: Vec<f64>,
+        /// Write per-variant CSVs, summary.json, SVG figures and report.html here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// List the available drive cycles with their statistics.
     Cycles {
         /// Print a JSON array instead of a table.
@@ -125,6 +150,44 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 cycles_dir,
             };
             cabin::tui::run(&opts)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Cmd::Compare {
+            cycle,
+            config,
+            sets,
+            a,
+            b,
+            variants,
+            at,
+            out,
+        }) => {
+            use cabin::report::compare::{self, CompareOptions, Variant};
+            let mut vs = Vec::new();
+            if a.is_some() || b.is_some() {
+                vs.push(Variant::parse("A", a.as_deref().unwrap_or(""))?);
+                vs.push(Variant::parse("B", b.as_deref().unwrap_or(""))?);
+            }
+            for v in &variants {
+                vs.push(Variant::parse_named(v)?);
+            }
+            let opts = CompareOptions {
+                cycle,
+                configs: config,
+                sets,
+                variants: vs,
+                at_s: at,
+                out: out.clone(),
+                cycles_dir,
+            };
+            let res = compare::run(&opts)?;
+            print!("{}", compare::table(&res));
+            if let Some(d) = out {
+                println!(
+                    "wrote {} (report.html, summary.json, per-variant CSVs, SVG figures)",
+                    d.display()
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
         Some(Cmd::Cycles { json }) => {

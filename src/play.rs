@@ -75,6 +75,16 @@ pub struct PlayResult {
 /// Run a playback. `stop` ends it early (Ctrl-C): outputs written so far are flushed and the
 /// summary covers the part that ran.
 pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> {
+    run_observed(opts, stop, &mut |_| {})
+}
+
+/// [`run`], calling `observe` with the signals of every output instant (each `1/rate`
+/// simulated seconds and the end), whether or not a CSV is written.
+pub fn run_observed(
+    opts: &PlayOptions,
+    stop: &AtomicBool,
+    observe: &mut dyn FnMut(&crate::engine::Signals),
+) -> Result<PlayResult, String> {
     if !(opts.rate_hz.is_finite() && opts.rate_hz > 0.0) {
         return Err(format!(
             "--rate {} must be a positive number of rows per second",
@@ -141,10 +151,12 @@ pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> 
             next_event += 1;
         }
         engine.advance();
-        if let Some(w) = csv.as_mut()
-            && t + 1e-6 * dt >= next_row as f64 * row_every_s
-        {
-            w.write(&engine.signals()).map_err(io_err)?;
+        if t + 1e-6 * dt >= next_row as f64 * row_every_s {
+            let s = engine.signals();
+            observe(&s);
+            if let Some(w) = csv.as_mut() {
+                w.write(&s).map_err(io_err)?;
+            }
             while (next_row as f64) * row_every_s <= t + 1e-6 * dt {
                 next_row += 1;
             }
@@ -173,9 +185,10 @@ pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> 
     }
     if !interrupted {
         // The final instant, so the trace ends at the cycle's end.
-        if let Some(w) = csv.as_mut() {
-            let s = engine.signals();
-            if (next_row as f64) * row_every_s <= s.time_s + 1e-6 * dt {
+        let s = engine.signals();
+        if (next_row as f64) * row_every_s <= s.time_s + 1e-6 * dt {
+            observe(&s);
+            if let Some(w) = csv.as_mut() {
                 w.write(&s).map_err(io_err)?;
             }
         }

@@ -1,0 +1,4 @@
+//! Reports built on many runs: comparisons of variants, with figures.
+
+pub mod compare;
+pub mod svg;

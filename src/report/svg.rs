@@ -1,0 +1,237 @@
+//! Line charts as SVG: axes with ticks, one polyline per series, a legend. Plain text, no
+//! fonts or rasteriser needed, identical bytes for identical data.
+
+use std::fmt::Write;
+
+/// Colours that stay apart on white and in print (Okabe–Ito).
+const PALETTE: [&str; 8] = [
+    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000",
+];
+
+pub struct Series<'a> {
+    pub name: String,
+    pub points: &'a [(f64, f64)],
+    /// Dashed (e.g. a second quantity of the same variant).
+    pub dashed: bool,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// "Nice" tick step for a span: 1, 2 or 5 × 10^k, about `n` ticks.
+fn tick_step(span: f64, n: f64) -> f64 {
+    let raw = (span / n).max(1e-12);
+    let mag = 10f64.powf(raw.log10().floor());
+    let f = raw / mag;
+    mag * if f < 1.5 {
+        1.0
+    } else if f < 3.5 {
+        2.0
+    } else if f < 7.5 {
+        5.0
+    } else {
+        10.0
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// A line chart of `series`, `x_label` and `y_label` on the axes.
+pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
+    let (w, h) = (900.0, 420.0);
+    let (l, r, t, b) = (70.0, 190.0, 40.0, 50.0);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for s in series {
+        for &(x, y) in s.points {
+            if x.is_finite() && y.is_finite() {
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+                y0 = y0.min(y);
+                y1 = y1.max(y);
+            }
+        }
+    }
+    if !x0.is_finite() {
+        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+    }
+    if x1 - x0 < 1e-9 {
+        x1 = x0 + 1.0;
+    }
+    let pad = ((y1 - y0) * 0.05).max(1e-6);
+    let (y0, y1) = if y1 - y0 < 1e-9 {
+        (y0 - 1.0, y1 + 1.0)
+    } else {
+        (y0 - pad, y1 + pad)
+    };
+    let sx = |x: f64| l + (x - x0) / (x1 - x0) * (w - l - r);
+    let sy = |y: f64| h - b - (y - y0) / (y1 - y0) * (h - t - b);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(o, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(
+        o,
+        r#"<text x="{}" y="22" font-size="15" font-weight="bold">{}</text>"#,
+        l,
+        esc(title)
+    );
+    // Grid and ticks.
+    let xs = tick_step(x1 - x0, 8.0);
+    let mut x = (x0 / xs).ceil() * xs;
+    while x <= x1 + 1e-9 {
+        let px = sx(x);
+        let _ = writeln!(
+            o,
+            r##"<line x1="{px:.1}" y1="{t}" x2="{px:.1}" y2="{}" stroke="#e6e6e6"/>"##,
+            h - b
+        );
+        let _ = writeln!(
+            o,
+            r#"<text x="{px:.1}" y="{}" text-anchor="middle">{}</text>"#,
+            h - b + 16.0,
+            fmt_tick(x, xs)
+        );
+        x += xs;
+    }
+    let ys = tick_step(y1 - y0, 6.0);
+    let mut y = (y0 / ys).ceil() * ys;
+    while y <= y1 + 1e-9 {
+        let py = sy(y);
+        let _ = writeln!(
+            o,
+            r##"<line x1="{l}" y1="{py:.1}" x2="{}" y2="{py:.1}" stroke="#e6e6e6"/>"##,
+            w - r
+        );
+        let _ = writeln!(
+            o,
+            r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
+            l - 6.0,
+            py + 4.0,
+            fmt_tick(y, ys)
+        );
+        y += ys;
+    }
+    let _ = writeln!(
+        o,
+        r##"<rect x="{l}" y="{t}" width="{}" height="{}" fill="none" stroke="#444"/>"##,
+        w - l - r,
+        h - t - b
+    );
+    let _ = writeln!(
+        o,
+        r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#,
+        (l + w - r) / 2.0,
+        h - 12.0,
+        esc(x_label)
+    );
+    let _ = writeln!(
+        o,
+        r#"<text x="16" y="{:.1}" text-anchor="middle" transform="rotate(-90 16 {:.1})">{}</text>"#,
+        (t + h - b) / 2.0,
+        (t + h - b) / 2.0,
+        esc(y_label)
+    );
+    for (i, s) in series.iter().enumerate() {
+        let color = PALETTE[s.color % PALETTE.len()];
+        let mut d = String::new();
+        for (k, &(x, y)) in s
+            .points
+            .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .enumerate()
+        {
+            let _ = write!(
+                d,
+                "{}{:.1},{:.1}",
+                if k == 0 { "" } else { " " },
+                sx(x),
+                sy(y)
+            );
+        }
+        let dash = if s.dashed {
+            r#" stroke-dasharray="6 4""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            o,
+            r#"<polyline fill="none" stroke="{color}" stroke-width="1.6"{dash} points="{d}"/>"#
+        );
+        let ly = t + 14.0 + 18.0 * i as f64;
+        let lx = w - r + 14.0;
+        let _ = writeln!(
+            o,
+            r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{color}" stroke-width="2"{dash}/>"#,
+            lx + 24.0
+        );
+        let _ = writeln!(
+            o,
+            r#"<text x="{}" y="{}">{}</text>"#,
+            lx + 30.0,
+            ly + 4.0,
+            esc(&s.name)
+        );
+    }
+    o.push_str("</svg>\n");
+    o
+}
+
+fn fmt_tick(v: f64, step: f64) -> String {
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10().floor()) as usize
+    };
+    let s = format!("{v:.decimals$}");
+    if s == "-0" { "0".into() } else { s }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_numbers() {
+        assert_eq!(tick_step(100.0, 8.0), 10.0);
+        assert_eq!(tick_step(1369.0, 8.0), 200.0);
+        assert_eq!(tick_step(0.7, 6.0), 0.1);
+        assert_eq!(fmt_tick(0.30000000000000004, 0.1), "0.3");
+    }
+
+    #[test]
+    fn chart_has_a_polyline_per_series() {
+        let a = [(0.0, 1.0), (1.0, 2.0)];
+        let b = [(0.0, 3.0), (1.0, 1.0)];
+        let svg = line_chart(
+            "t < x & y",
+            "time, s",
+            "°C",
+            &[
+                Series {
+                    name: "a".into(),
+                    points: &a,
+                    dashed: false,
+                    color: 0,
+                },
+                Series {
+                    name: "b".into(),
+                    points: &b,
+                    dashed: true,
+                    color: 1,
+                },
+            ],
+        );
+        assert_eq!(svg.matches("<polyline").count(), 2);
+        assert!(svg.contains("t &lt; x &amp; y") && svg.ends_with("</svg>\n"));
+    }
+}

@@ -1,0 +1,119 @@
+//! `cabin compare`: its table is the difference of the individual runs, its figures exist for
+//! every variant, and bad variant keys are named.
+
+use cabin::play::{self, PlayOptions};
+use cabin::report::compare::{self, CompareOptions, Variant};
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+fn opts(out: Option<PathBuf>) -> CompareOptions {
+    CompareOptions {
+        cycle: "us06".into(),
+        sets: vec!["ambient.t_c=35".into()],
+        variants: vec![
+            Variant::parse("A", "convection.model=constant").unwrap(),
+            Variant::parse("B", "convection.model=flat_plate,hvac.recirc=true").unwrap(),
+            Variant::parse_named("ev:vehicle.powertrain=ev").unwrap(),
+        ],
+        out,
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    }
+}
+
+fn row<'a>(res: &'a compare::CompareResult, metric: &str) -> &'a [f64] {
+    &res.rows
+        .iter()
+        .find(|r| r.metric == metric)
+        .unwrap_or_else(|| panic!("no row {metric}"))
+        .values
+}
+
+#[test]
+fn table_equals_the_individual_runs() {
+    let res = compare::run(&opts(None)).unwrap();
+    for (i, sets) in [
+        vec!["ambient.t_c=35", "convection.model=constant"],
+        vec![
+            "ambient.t_c=35",
+            "convection.model=flat_plate",
+            "hvac.recirc=true",
+        ],
+        vec!["ambient.t_c=35", "vehicle.powertrain=ev"],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let po = PlayOptions {
+            cycle: "us06".into(),
+            sets: sets.iter().map(|s| s.to_string()).collect(),
+            cycles_dir: PathBuf::from("cycles"),
+            ..Default::default()
+        };
+        let s = play::run(&po, &AtomicBool::new(false)).unwrap().summary;
+        assert_eq!(row(&res, "compressor, kJ")[i], s.e_compressor_kj);
+        assert_eq!(row(&res, "cabin T final, °C")[i], s.t_cabin_final_c);
+        assert_eq!(row(&res, "evaporator, kJ")[i], s.e_evap_kj);
+        let fuel = row(&res, "HVAC fuel, L/100 km")[i];
+        match s.fuel_hvac_l_per_100km {
+            Some(f) => assert_eq!(fuel, f),
+            None => assert!(fuel.is_nan()),
+        }
+    }
+    // Recirculation changes what the evaporator takes in: the difference is real.
+    let e = row(&res, "evaporator, kJ");
+    assert!((e[1] - e[0]).abs() > 10.0, "{e:?}");
+    let table = compare::table(&res);
+    assert!(
+        table.contains("B−A") && table.contains("ev−A") && table.contains("EV range penalty"),
+        "{table}"
+    );
+}
+
+#[test]
+fn outputs_and_figures_for_every_variant() {
+    let dir = std::env::temp_dir().join(format!("cabin-compare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    compare::run(&opts(Some(dir.clone()))).unwrap();
+    for f in [
+        "A.csv",
+        "B.csv",
+        "ev.csv",
+        "summary.json",
+        "report.html",
+        "temperatures.svg",
+        "humidity.svg",
+        "co2.svg",
+        "h_out.svg",
+        "speed.svg",
+    ] {
+        let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 500, "{f}: {len} bytes");
+    }
+    for v in ["A", "B", "ev"] {
+        let svg = std::fs::read_to_string(dir.join(format!("loads_{v}.svg"))).unwrap();
+        assert_eq!(svg.matches("<polyline").count(), 9, "loads_{v}.svg");
+        assert!(
+            svg.matches(',').count() > 9 * 500,
+            "loads_{v}.svg has its points"
+        );
+    }
+    let t = std::fs::read_to_string(dir.join("temperatures.svg")).unwrap();
+    assert_eq!(t.matches("<polyline").count(), 6);
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(report.contains("<img src=\"loads_ev.svg\"") && report.contains("B−A"));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["variants"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn bad_variant_keys_are_named() {
+    let mut o = opts(None);
+    o.variants[1] = Variant::parse("B", "hvac.fan=0.1").unwrap();
+    let e = compare::run(&o).err().unwrap();
+    assert!(e.contains("variant B") && e.contains("hvac.fan"), "{e}");
+    let mut o = opts(None);
+    o.variants.truncate(1);
+    assert!(compare::run(&o).err().unwrap().contains("at least two"));
+}
