@@ -81,7 +81,7 @@ impl Default for RouteParams {
 }
 
 /// Every parameter of a run.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
     pub sim: SimParams,
@@ -99,6 +99,64 @@ pub struct Config {
     pub ev: EvParams,
     pub route: RouteParams,
     pub tui: TuiParams,
+    /// Named climates for `cabin sweep --climate NAME`: each a table of overrides
+    /// (`ambient.*`, `sun.*`, any key) applied on top of the rest of the config.
+    #[serde(default = "default_climates")]
+    pub climates: std::collections::BTreeMap<String, Table>,
+}
+
+fn climate(pairs: &[(&str, Value)]) -> Table {
+    let mut t = Table::new();
+    for (k, v) in pairs {
+        insert_path(&mut t, k, v.clone());
+    }
+    t
+}
+
+/// Three climates to start from [eng]: the Phoenix check case at its hottest, a cold
+/// Minneapolis morning, a mild spring noon.
+pub fn default_climates() -> std::collections::BTreeMap<String, Table> {
+    let f = Value::Float;
+    let i = |n: i64| Value::Integer(n);
+    let mut m = std::collections::BTreeMap::new();
+    m.insert(
+        "phoenix_july".to_string(),
+        climate(&[
+            ("ambient.t_c", f(42.0)),
+            ("ambient.rh", f(0.15)),
+            ("sun.latitude_deg", f(33.43)),
+            ("sun.longitude_deg", f(-112.02)),
+            ("sun.utc_offset_h", f(-7.0)),
+            ("sun.day_of_year", i(202)),
+            ("sun.clock_time_h", f(15.0)),
+            ("sun.tau_b", f(0.588)),
+            ("sun.tau_d", f(1.653)),
+        ]),
+    );
+    m.insert(
+        "minneapolis_january".to_string(),
+        climate(&[
+            ("ambient.t_c", f(-15.0)),
+            ("ambient.rh", f(0.7)),
+            ("sun.latitude_deg", f(44.88)),
+            ("sun.longitude_deg", f(-93.22)),
+            ("sun.utc_offset_h", f(-6.0)),
+            ("sun.day_of_year", i(15)),
+            ("sun.clock_time_h", f(8.5)),
+            ("sun.tau_b", f(0.334)),
+            ("sun.tau_d", f(2.455)),
+        ]),
+    );
+    m.insert(
+        "mild_spring".to_string(),
+        climate(&[
+            ("ambient.t_c", f(18.0)),
+            ("ambient.rh", f(0.6)),
+            ("sun.day_of_year", i(105)),
+            ("sun.clock_time_h", f(12.0)),
+        ]),
+    );
+    m
 }
 
 /// The workbench (config section `[tui]`).
@@ -107,6 +165,29 @@ pub struct Config {
 pub struct TuiParams {
     /// Key remaps: action name → keys, e.g. `pause = ["p"]`; unnamed actions keep theirs.
     pub keys: std::collections::BTreeMap<String, Vec<String>>,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            sim: Default::default(),
+            ambient: Default::default(),
+            cabin: Default::default(),
+            surfaces: Default::default(),
+            occupants: Default::default(),
+            ventilation: Default::default(),
+            hvac: Default::default(),
+            control: Default::default(),
+            convection: Default::default(),
+            sun: Default::default(),
+            vehicle: Default::default(),
+            engine: Default::default(),
+            ev: Default::default(),
+            route: Default::default(),
+            tui: Default::default(),
+            climates: default_climates(),
+        }
+    }
 }
 
 /// `Err` naming the key and the value when `v` is outside `lo..=hi` or not finite.
@@ -272,7 +353,8 @@ pub fn parse_value(v: &str) -> Value {
 
 fn key_known(base: &Table, key: &str) -> bool {
     // Key remaps name actions, checked when the keymap is built.
-    if OPTIONAL_KEYS.contains(&key) || key.starts_with("tui.keys.") {
+    if OPTIONAL_KEYS.contains(&key) || key.starts_with("tui.keys.") || key.starts_with("climates.")
+    {
         return true;
     }
     let mut cur = base;

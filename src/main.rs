@@ -100,6 +100,31 @@ enum Cmd {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run a grid — cycles × climates × settings — on all cores, one CSV row per run.
+    Sweep {
+        /// Cycles (comma-separated or repeated).
+        #[arg(long, value_delimiter = ',', required = true)]
+        cycle: Vec<String>,
+        /// Climate presets from `[climates]` (comma-separated or repeated).
+        #[arg(long, value_delimiter = ',')]
+        climate: Vec<String>,
+        /// A grid dimension `KEY=V1,V2,...` (repeatable).
+        #[arg(long = "grid", value_name = "KEY=V1,V2,...")]
+        grid: Vec<String>,
+        #[arg(long)]
+        config: Vec<PathBuf>,
+        /// Applied to every run, before its climate and grid point.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Worker threads (default: every core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// The CSV of runs.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// List the available drive cycles with their statistics.
     Cycles {
         /// Print a JSON array instead of a table.
@@ -188,6 +213,50 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     d.display()
                 );
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Cmd::Sweep {
+            cycle,
+            climate,
+            grid,
+            config,
+            sets,
+            jobs,
+            out,
+            quiet,
+        }) => {
+            use cabin::report::sweep::{self, SweepOptions};
+            let grid = grid
+                .iter()
+                .map(|g| sweep::parse_grid(g))
+                .collect::<Result<Vec<_>, _>>()?;
+            let jobs = jobs.unwrap_or_else(|| {
+                std::thread::available_parallelism()
+                    .map(|n| n.get())
+                    .unwrap_or(1)
+            });
+            let opts = SweepOptions {
+                cycles: cycle,
+                climates: climate,
+                configs: config,
+                sets,
+                grid,
+                jobs,
+                out: out.clone(),
+                cycles_dir,
+                progress: !quiet,
+            };
+            let r = sweep::run(&opts)?;
+            if out.is_none() {
+                print!("{}", sweep::csv(&opts, &r));
+            }
+            eprintln!(
+                "{} runs in {:.2} s on {} threads: {:.1} runs/s",
+                r.jobs.len(),
+                r.wall_s,
+                jobs.min(r.jobs.len()),
+                r.jobs.len() as f64 / r.wall_s.max(1e-9)
+            );
             Ok(ExitCode::SUCCESS)
         }
         Some(Cmd::Cycles { json }) => {

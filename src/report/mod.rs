@@ -2,3 +2,4 @@
 
 pub mod compare;
 pub mod svg;
+pub mod sweep;
