@@ -86,15 +86,18 @@ fn outputs_and_figures_for_every_variant() {
         "co2.svg",
         "h_out.svg",
         "speed.svg",
+        "psychrometric.svg",
     ] {
         let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
         assert!(len > 500, "{f}: {len} bytes");
     }
     for v in ["A", "B", "ev"] {
         let svg = std::fs::read_to_string(dir.join(format!("loads_{v}.svg"))).unwrap();
-        assert_eq!(svg.matches("<polyline").count(), 9, "loads_{v}.svg");
+        // Stacked: a band per load that is ever non-zero (exhaust and engine are zero for the EV).
+        let bands = svg.matches("<polygon").count();
+        assert!((6..=9).contains(&bands), "loads_{v}.svg: {bands} bands");
         assert!(
-            svg.matches(',').count() > 9 * 500,
+            svg.matches(',').count() > 6 * 1000,
             "loads_{v}.svg has its points"
         );
     }

@@ -2,9 +2,10 @@
 //! parallel through `play`, and what differs — a table of A, B, B − A and %, per-variant traces,
 //! figures and a report page.
 
-use super::svg::{Series, line_chart};
+use super::svg::{Series, line_chart, stacked_area};
 use crate::config::ConfigBuilder;
 use crate::engine::{Signals, Summary};
+use crate::physics::psychro;
 use crate::play::{self, PlayOptions};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -72,6 +73,9 @@ pub struct Trace {
     pub h_out: Vec<(f64, f64)>,
     pub speed: Vec<(f64, f64)>,
     pub loads: [Vec<(f64, f64)>; 9],
+    /// Humidity ratios, kg/kg, for the psychrometric chart.
+    pub w_cabin: Vec<(f64, f64)>,
+    pub w_vent: Vec<(f64, f64)>,
 }
 
 impl Trace {
@@ -86,6 +90,8 @@ impl Trace {
         self.co2.push((t, s.co2_ppm));
         self.h_out.push((t, o.h_out_w_m2k));
         self.speed.push((t, s.speed_mps * 3.6));
+        self.w_cabin.push((t, s.w_cabin_kg_kg));
+        self.w_vent.push((t, o.vent.w));
         let l = [
             o.q_met_w, o.q_dir_w, o.q_dif_w, o.q_ref_w, o.q_amb_w, o.q_exh_w, o.q_eng_w, o.q_ven_w,
             o.q_hvac_w,
@@ -117,6 +123,8 @@ pub struct VariantResult {
     pub variant: Variant,
     pub summary: Summary,
     pub trace: Trace,
+    /// Barometric pressure of the run, Pa (for the psychrometric chart's lines).
+    pub summary_p_pa: f64,
 }
 
 /// One row of the difference table.
@@ -176,10 +184,14 @@ pub fn run(opts: &CompareOptions) -> Result<CompareResult, String> {
                     let mut trace = Trace::default();
                     let r = play::run_observed(&po, stop, &mut |s| trace.push(s))
                         .map_err(|e| format!("variant {}: {e}", v.name))?;
+                    let p_pa = play::build_config(&po.configs, &po.sets)
+                        .map(|c| c.ambient.p_pa)
+                        .unwrap_or(101_325.0);
                     Ok(VariantResult {
                         variant: v.clone(),
                         summary: r.summary,
                         trace,
+                        summary_p_pa: p_pa,
                     })
                 })
             })
@@ -362,6 +374,9 @@ fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Result<(), Str
     Ok(())
 }
 
+/// A variant's (index) cabin or vent states as (T, W) points.
+type StateCurve = (usize, &'static str, Vec<(f64, f64)>);
+
 /// A labelled series of one trace, dashed or not.
 type Curve<'a> = (&'static str, &'a [(f64, f64)], bool);
 
@@ -442,17 +457,91 @@ pub fn figures(res: &CompareResult) -> Vec<(String, String, String)> {
             .map(|(i, n)| Series {
                 name: n.trim_end_matches("_w").into(),
                 points: &r.trace.loads[i],
-                dashed: i >= 8,
-                color: i,
+                dashed: false,
+                color: if i == 8 { 9 } else { i },
             })
             .collect();
-        fig(
-            &format!("loads_{}.svg", r.variant.name),
-            &format!("Heat loads, {} (+ heats the cabin)", r.variant.name),
-            "W",
-            series,
+        let caption = format!(
+            "The nine loads, {} (stacked; + heats the cabin)",
+            r.variant.name
         );
+        out.push((
+            format!("loads_{}.svg", r.variant.name),
+            caption.clone(),
+            stacked_area(&caption, "time, s", "W", &series),
+        ));
     }
+    // The psychrometric chart: RH lines, and each variant's cabin and vent states over the run.
+    let p_pa = res.results[0].summary_p_pa;
+    let rh_lines: Vec<(f64, Vec<(f64, f64)>)> = [1.0, 0.8, 0.6, 0.4, 0.2]
+        .iter()
+        .map(|&rh| {
+            (
+                rh,
+                (0..=50)
+                    .map(|i| {
+                        let t = -10.0 + i as f64;
+                        (t, (psychro::w_from_rh(t, rh, p_pa) * 1e3).min(30.0))
+                    })
+                    .collect(),
+            )
+        })
+        .collect();
+    let states: Vec<StateCurve> = res
+        .results
+        .iter()
+        .enumerate()
+        .flat_map(|(i, r)| {
+            let t = &r.trace;
+            [
+                (
+                    i,
+                    "cabin",
+                    t.t_cabin
+                        .iter()
+                        .zip(&t.w_cabin)
+                        .map(|(a, w)| (a.1, w.1 * 1e3))
+                        .collect(),
+                ),
+                (
+                    i,
+                    "vent",
+                    t.t_vent
+                        .iter()
+                        .zip(&t.w_vent)
+                        .map(|(a, w)| (a.1, w.1 * 1e3))
+                        .collect(),
+                ),
+            ]
+        })
+        .collect();
+    let mut series: Vec<Series> = rh_lines
+        .iter()
+        .map(|(rh, pts)| Series {
+            name: format!("RH {:.0} %", rh * 100.0),
+            points: pts,
+            dashed: true,
+            color: 7,
+        })
+        .collect();
+    for (i, label, pts) in &states {
+        series.push(Series {
+            name: format!("{} {label}", res.results[*i].variant.name),
+            points: pts,
+            dashed: *label == "vent",
+            color: *i,
+        });
+    }
+    out.push((
+        "psychrometric.svg".into(),
+        "Psychrometric chart: cabin (solid) and vent (dashed) states".into(),
+        line_chart(
+            "Psychrometric chart: cabin (solid) and vent (dashed) states",
+            "dry bulb, °C",
+            "W, g/kg dry air",
+            &series,
+        ),
+    ));
     out
 }
 

@@ -4,8 +4,9 @@
 use std::fmt::Write;
 
 /// Colours that stay apart on white and in print (Okabe–Ito).
-const PALETTE: [&str; 8] = [
+const PALETTE: [&str; 10] = [
     "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000",
+    "#7F3C8D", "#999999",
 ];
 
 pub struct Series<'a> {
@@ -39,8 +40,103 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// One stacked band: colour, name, lower and upper edge.
+type Band = (usize, String, Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+/// A stacked-area chart: positive series stack upward from zero, negative ones downward, so
+/// the envelope is the total gain and the total loss at each instant. All series share x.
+pub fn stacked_area(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
+    let n = series.iter().map(|s| s.points.len()).min().unwrap_or(0);
+    let mut up = vec![0.0; n];
+    let mut down = vec![0.0; n];
+    let mut bands: Vec<Band> = Vec::new();
+    for s in series {
+        let mut lo = Vec::with_capacity(n);
+        let mut hi = Vec::with_capacity(n);
+        for k in 0..n {
+            let (x, y) = s.points[k];
+            let base = if y >= 0.0 { &mut up[k] } else { &mut down[k] };
+            lo.push((x, *base));
+            *base += y;
+            hi.push((x, *base));
+        }
+        bands.push((s.color, s.name.clone(), lo, hi));
+    }
+    // Reuse the line chart's frame with the envelopes, then fill each band.
+    let env_up: Vec<(f64, f64)> = (0..n).map(|k| (series[0].points[k].0, up[k])).collect();
+    let env_down: Vec<(f64, f64)> = (0..n).map(|k| (series[0].points[k].0, down[k])).collect();
+    let frame = [
+        Series {
+            name: "total gain".into(),
+            points: &env_up,
+            dashed: false,
+            color: 7,
+        },
+        Series {
+            name: "total loss".into(),
+            points: &env_down,
+            dashed: true,
+            color: 7,
+        },
+    ];
+    let (svg, map) = chart(title, x_label, y_label, &frame);
+    let mut fills = String::new();
+    for (color, name, lo, hi) in &bands {
+        if hi.iter().zip(lo).all(|(a, b)| (a.1 - b.1).abs() < 1e-9) {
+            continue;
+        }
+        let mut d = String::new();
+        for (k, p) in hi.iter().chain(lo.iter().rev()).enumerate() {
+            let (px, py) = map(p.0, p.1);
+            let _ = write!(d, "{}{px:.1},{py:.1}", if k == 0 { "" } else { " " });
+        }
+        let c = PALETTE[color % PALETTE.len()];
+        let _ = writeln!(
+            fills,
+            r#"<polygon fill="{c}" fill-opacity="0.75" stroke="none" points="{d}"><title>{}</title></polygon>"#,
+            esc(name)
+        );
+    }
+    // Legend for the bands, below the frame's.
+    let mut legend = String::new();
+    for (i, (color, name, _, _)) in bands.iter().enumerate() {
+        let c = PALETTE[color % PALETTE.len()];
+        let ly = 40.0 + 14.0 + 18.0 * (i + 2) as f64;
+        let _ = writeln!(
+            legend,
+            r#"<rect x="724" y="{}" width="24" height="10" fill="{c}" fill-opacity="0.75"/>"#,
+            ly - 6.0
+        );
+        let _ = writeln!(
+            legend,
+            r#"<text x="754" y="{}">{}</text>"#,
+            ly + 4.0,
+            esc(name)
+        );
+    }
+    // Fills go under the envelope lines: insert them before the first polyline.
+    let at = svg.find("<polyline").unwrap_or(svg.len() - 7);
+    format!(
+        "{}{}{}{}",
+        &svg[..at],
+        fills,
+        &svg[at..svg.len() - 7],
+        legend
+    ) + "</svg>\n"
+}
+
 /// A line chart of `series`, `x_label` and `y_label` on the axes.
 pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
+    chart(title, x_label, y_label, series).0
+}
+
+/// The chart and its data → pixel map.
+fn chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> (String, impl Fn(f64, f64) -> (f64, f64)) {
     let (w, h) = (900.0, 420.0);
     let (l, r, t, b) = (70.0, 190.0, 40.0, 50.0);
     let (mut x0, mut x1, mut y0, mut y1) = (
@@ -71,8 +167,8 @@ pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) 
     } else {
         (y0 - pad, y1 + pad)
     };
-    let sx = |x: f64| l + (x - x0) / (x1 - x0) * (w - l - r);
-    let sy = |y: f64| h - b - (y - y0) / (y1 - y0) * (h - t - b);
+    let sx = move |x: f64| l + (x - x0) / (x1 - x0) * (w - l - r);
+    let sy = move |y: f64| h - b - (y - y0) / (y1 - y0) * (h - t - b);
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -183,7 +279,7 @@ pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) 
         );
     }
     o.push_str("</svg>\n");
-    o
+    (o, move |x: f64, y: f64| (sx(x), sy(y)))
 }
 
 fn fmt_tick(v: f64, step: f64) -> String {
