@@ -96,6 +96,9 @@ enum Cmd {
         /// Times for the cabin temperature and RH rows, s (default: quarter points).
         #[arg(long, value_delimiter = ',')]
         at: Vec<f64>,
+        /// Drive the cycle this many times back to back.
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
         /// Write per-variant CSVs, summary.json, SVG figures and report.html here.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -185,6 +188,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             b,
             variants,
             at,
+            repeat,
             out,
         }) => {
             use cabin::report::compare::{self, CompareOptions, Variant};
@@ -204,6 +208,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 at_s: at,
                 out: out.clone(),
                 cycles_dir,
+                repeat,
             };
             let res = compare::run(&opts)?;
             print!("{}", compare::table(&res));

@@ -59,6 +59,8 @@ pub struct CompareOptions {
     pub at_s: Vec<f64>,
     pub out: Option<PathBuf>,
     pub cycles_dir: PathBuf,
+    /// Drive the cycle this many times back to back (0 or 1: once).
+    pub repeat: usize,
 }
 
 /// The 1 Hz history a variant's figures draw.
@@ -179,6 +181,7 @@ pub fn run(opts: &CompareOptions) -> Result<CompareResult, String> {
                         sets: opts.sets.iter().chain(&v.sets).cloned().collect(),
                         out: opts.out.as_ref().map(|d| d.join(format!("{}.csv", v.name))),
                         cycles_dir: opts.cycles_dir.clone(),
+                        repeat: opts.repeat.max(1),
                         ..Default::default()
                     };
                     let mut trace = Trace::default();
@@ -309,19 +312,31 @@ pub fn table(res: &CompareResult) -> String {
         .iter()
         .map(|r| r.variant.name.as_str())
         .collect();
+    let cw = names
+        .iter()
+        .map(|n| n.chars().count() + 2)
+        .max()
+        .unwrap_or(0)
+        .max(12);
+    let dw = names[1..]
+        .iter()
+        .map(|n| n.chars().count() + names[0].chars().count() + 3)
+        .max()
+        .unwrap_or(0)
+        .max(12);
     let mut o = String::new();
     let mut head = format!("{:<26}", "");
     for n in &names {
-        let _ = write!(head, "{n:>12}");
+        let _ = write!(head, "{n:>cw$}");
     }
     for n in &names[1..] {
-        let _ = write!(head, "{:>12}{:>9}", format!("{n}−{}", names[0]), "%");
+        let _ = write!(head, "{:>dw$}{:>9}", format!("{n}−{}", names[0]), "%");
     }
     let _ = writeln!(o, "{}", head.trim_end());
     for row in &res.rows {
         let mut line = format!("{:<26}", row.metric);
         for v in &row.values {
-            let _ = write!(line, "{:>12}", num(*v));
+            let _ = write!(line, "{:>cw$}", num(*v));
         }
         let a = row.values[0];
         for v in &row.values[1..] {
@@ -333,7 +348,7 @@ pub fn table(res: &CompareResult) -> String {
             };
             let _ = write!(
                 line,
-                "{:>12}{:>9}",
+                "{:>dw$}{:>9}",
                 num(d),
                 if d.is_finite() { pct } else { "—".into() }
             );
