@@ -101,6 +101,21 @@ fn outputs_and_figures_for_every_variant() {
             "loads_{v}.svg has its points"
         );
     }
+    // Every figure also as PNG.
+    for f in std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+    {
+        if f.extension().is_some_and(|e| e == "svg") {
+            let png = std::fs::read(f.with_extension("png")).unwrap();
+            assert!(
+                png.starts_with(b"\x89PNG") && png.len() > 5000,
+                "{}",
+                f.display()
+            );
+        }
+    }
     let t = std::fs::read_to_string(dir.join("temperatures.svg")).unwrap();
     assert_eq!(t.matches("<polyline").count(), 6);
     let report = std::fs::read_to_string(dir.join("report.html")).unwrap();

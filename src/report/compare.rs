@@ -384,6 +384,9 @@ fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Result<(), Str
     let figures = figures(res);
     for (file, _, svg) in &figures {
         w(file, svg)?;
+        let png = super::svg::to_png(svg)?;
+        let p = dir.join(file.replace(".svg", ".png"));
+        std::fs::write(&p, png).map_err(|e| format!("{}: {e}", p.display()))?;
     }
     w("report.html", &report_html(cycle, res, &figures))?;
     Ok(())
