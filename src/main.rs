@@ -77,8 +77,10 @@ enum Cmd {
     },
     /// Run variants of one cycle side by side and show what differs (table, traces, figures).
     Compare {
+        /// Cycle name or path.
         #[arg(long, default_value = "lap")]
         cycle: String,
+        /// Config file(s) overriding the defaults, for every variant.
         #[arg(long)]
         config: Vec<PathBuf>,
         /// Applied to every variant, before its own overrides.
@@ -99,7 +101,7 @@ enum Cmd {
         /// Drive the cycle this many times back to back.
         #[arg(long, default_value_t = 1)]
         repeat: usize,
-        /// Write per-variant CSVs, summary.json, SVG figures and report.html here.
+        /// Write per-variant CSVs, summary.json, SVG and PNG figures and report.html here.
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -114,6 +116,7 @@ enum Cmd {
         /// A grid dimension `KEY=V1,V2,...` (repeatable).
         #[arg(long = "grid", value_name = "KEY=V1,V2,...")]
         grid: Vec<String>,
+        /// Config file(s) overriding the defaults, for every run.
         #[arg(long)]
         config: Vec<PathBuf>,
         /// Applied to every run, before its climate and grid point.
@@ -122,9 +125,10 @@ enum Cmd {
         /// Worker threads (default: every core).
         #[arg(long)]
         jobs: Option<usize>,
-        /// The CSV of runs.
+        /// The CSV of runs (default: standard output).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// No progress count.
         #[arg(long, short)]
         quiet: bool,
     },
@@ -214,7 +218,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             print!("{}", compare::table(&res));
             if let Some(d) = out {
                 println!(
-                    "wrote {} (report.html, summary.json, per-variant CSVs, SVG figures)",
+                    "wrote {} (report.html, summary.json, per-variant CSVs, SVG and PNG figures)",
                     d.display()
                 );
             }
