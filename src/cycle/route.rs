@@ -8,8 +8,10 @@ use crate::config::{RouteKind, RouteParams};
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Route {
+    /// A straight road; the heading's sine and cosine are kept (the pose is asked every step).
     Straight {
         yaw_rad: f64,
+        sin_cos: (f64, f64),
     },
     Track(Track),
     /// Positions per cycle sample with the yaw of each segment (held through stops).
@@ -56,9 +58,13 @@ impl Route {
             });
         }
         match p.kind {
-            RouteKind::Straight => Ok(Route::Straight {
-                yaw_rad: p.heading_deg.to_radians(),
-            }),
+            RouteKind::Straight => {
+                let yaw_rad = p.heading_deg.to_radians();
+                Ok(Route::Straight {
+                    yaw_rad,
+                    sin_cos: yaw_rad.sin_cos(),
+                })
+            }
             RouteKind::Track => {
                 let def = if p.track == "lap" {
                     TrackDef::parse("cycles/lap.toml", LAP_TOML)?
@@ -78,8 +84,8 @@ impl Route {
     /// Pose at a cycle sample; `hint` carries the track segment between calls.
     pub fn pose(&self, cycle: &Cycle, s: &CycleSample, hint: &mut usize) -> Pose {
         match self {
-            Route::Straight { yaw_rad } => {
-                let (sy, cy) = yaw_rad.sin_cos();
+            Route::Straight { yaw_rad, sin_cos } => {
+                let (sy, cy) = *sin_cos;
                 Pose {
                     x_m: s.distance_m * cy,
                     y_m: s.distance_m * sy,
