@@ -1,4 +1,5 @@
-//! Memos for the step: outside convection by speed, the sun's trigonometry by heading.
+//! Helpers of the step: the sun's trigonometry for a heading, outside convection memoised
+//! by speed.
 
 use crate::config::Config;
 use crate::physics::sun::SunState;
@@ -20,26 +21,50 @@ pub(super) struct SunView {
     pub(super) cos_da: f64,
 }
 
+impl SunView {
+    /// The sun relative to a vehicle at `yaw_rad` (radians counter-clockwise from east).
+    pub(super) fn new(sun: &SunState, yaw_rad: f64) -> SunView {
+        let lit = sun.e_b_w_m2 > 0.0 || sun.e_d_w_m2 > 0.0;
+        if !lit {
+            return SunView {
+                sun: *sun,
+                ..Default::default()
+            };
+        }
+        let (sin_b, cos_b) = sun.altitude_rad.sin_cos();
+        let front_bearing = std::f64::consts::FRAC_PI_2 - yaw_rad;
+        let (sin_da, cos_da) = (sun.azimuth_rad - front_bearing).sin_cos();
+        SunView {
+            sun: *sun,
+            lit,
+            sin_b,
+            cos_b,
+            sin_da,
+            cos_da,
+        }
+    }
+}
+
 /// The last two outside-convection evaluations: a step's end speed is the next one's start.
-#[derive(Debug, Clone, Default)]
+/// Emptied (`new`) whenever a setting changes, so it never outlives its convection model.
+#[derive(Debug, Clone)]
 pub(super) struct HCache {
     entries: [(f64, f64); 2],
     next: usize,
-    model: Option<crate::physics::convection::ConvectionModel>,
 }
 
 impl HCache {
+    pub(super) fn new() -> HCache {
+        HCache {
+            entries: [(f64::NAN, 0.0); 2],
+            next: 0,
+        }
+    }
+
     pub(super) fn get(&mut self, cfg: &Config, pr3: f64, speed_mps: f64) -> f64 {
         let v = speed_mps + cfg.convection.wind_mps;
-        if self.model == Some(cfg.convection.model) {
-            for (s, h) in self.entries {
-                if s == v {
-                    return h;
-                }
-            }
-        } else {
-            self.model = Some(cfg.convection.model);
-            self.entries = [(f64::NAN, 0.0); 2];
+        if let Some(&(_, h)) = self.entries.iter().find(|(s, _)| *s == v) {
+            return h;
         }
         let h = cfg.convection.h_out_pr3(v, pr3);
         self.entries[self.next] = (v, h);

@@ -157,8 +157,6 @@ pub struct Model {
     lag_dt: f64,
     lag: [f64; 4],
     h_cache: HCache,
-    sun_memo: [(SunKey, SunView); 2],
-    sun_memo_next: usize,
     /// Surface irradiance for the last (sun, heading): on a straight road it changes once a
     /// simulated second.
     irr_memo: Option<(SunKey, Irradiance)>,
@@ -263,9 +261,7 @@ impl Model {
             prev_dt: 0.0,
             lag_dt: f64::NAN,
             lag: [1.0; 4],
-            h_cache: HCache::default(),
-            sun_memo: [((f64::NAN, 0.0, 0.0), SunView::default()); 2],
-            sun_memo_next: 0,
+            h_cache: HCache::new(),
             irr_memo: None,
         };
         // Actuators start where the controls are (the engine was not just switched on).
@@ -287,8 +283,7 @@ impl Model {
         let t0 = self.cfg.cabin.t_init_c.unwrap_or(self.cfg.ambient.t_c);
         self.d = derive(&self.cfg, self.d.m_da_kg, t0);
         self.state.sun_t_s = f64::NEG_INFINITY;
-        self.h_cache = HCache::default();
-        self.sun_memo = [((f64::NAN, 0.0, 0.0), SunView::default()); 2];
+        self.h_cache = HCache::new();
         self.irr_memo = None;
         self.have_prev = false;
     }
@@ -316,36 +311,6 @@ impl Model {
     /// Energy stored in cabin air, interior mass and body surfaces, J (0 °C, dry-air datum).
     pub fn stored_energy_j(&self) -> f64 {
         stored_energy(&self.d, &self.state)
-    }
-
-    /// The sun relative to a vehicle at `yaw_rad`, memoising the trigonometry (the sun is
-    /// refreshed once a second and on a straight road the yaw never changes).
-    fn sun_view(&mut self, sun: &SunState, yaw_rad: f64) -> SunView {
-        let lit = sun.e_b_w_m2 > 0.0 || sun.e_d_w_m2 > 0.0;
-        if !lit {
-            return SunView {
-                sun: *sun,
-                ..Default::default()
-            };
-        }
-        let key = (sun.azimuth_rad, sun.altitude_rad, yaw_rad);
-        if let Some(v) = self.sun_memo.iter().find(|(k, _)| *k == key).map(|e| e.1) {
-            return v;
-        }
-        let (sin_b, cos_b) = sun.altitude_rad.sin_cos();
-        let front_bearing = std::f64::consts::FRAC_PI_2 - yaw_rad;
-        let (sin_da, cos_da) = (sun.azimuth_rad - front_bearing).sin_cos();
-        let v = SunView {
-            sun: *sun,
-            lit,
-            sin_b,
-            cos_b,
-            sin_da,
-            cos_da,
-        };
-        self.sun_memo[self.sun_memo_next] = (key, v);
-        self.sun_memo_next ^= 1;
-        v
     }
 
     /// Loop commands for this step from the controller (manual settings, or auto PI).
@@ -397,7 +362,7 @@ impl Model {
         let irr = match self.irr_memo {
             Some((k, irr)) if k == key => irr,
             _ => {
-                let v0 = self.sun_view(&sun, k0.yaw_rad);
+                let v0 = SunView::new(&sun, k0.yaw_rad);
                 let irr = irradiance(&self.d, self.cfg.sun.ground_reflectance, &v0);
                 self.irr_memo = Some((key, irr));
                 irr
