@@ -2,7 +2,7 @@
 
 use cabin::play::{self, PlayOptions};
 use cabin::tui::TuiOptions;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -19,6 +19,18 @@ struct Cli {
     cmd: Option<Cmd>,
 }
 
+/// The configuration every run takes.
+#[derive(Args)]
+struct ConfigArgs {
+    /// Config file(s) overriding the defaults; later ones win.
+    #[arg(long)]
+    config: Vec<PathBuf>,
+    /// Override one key, e.g. `--set ambient.t_c=35`; repeatable; applied after the files (and
+    /// before each compare variant's or sweep run's own settings).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+}
+
 #[derive(Subcommand)]
 enum Cmd {
     /// The interactive workbench (also what `cabin` alone opens, on the lap).
@@ -26,12 +38,8 @@ enum Cmd {
         /// Cycle name or path.
         #[arg(long, default_value = "lap")]
         cycle: String,
-        /// Config file(s) overriding the defaults.
-        #[arg(long)]
-        config: Vec<PathBuf>,
-        /// Override one key, e.g. `--set ambient.t_c=35`.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
+        #[command(flatten)]
+        cfg: ConfigArgs,
         /// Record the session's settings changes as a `play --script` file.
         #[arg(long)]
         record: Option<PathBuf>,
@@ -47,12 +55,8 @@ enum Cmd {
         /// Cycle name (`cabin cycles` lists them) or a path to a CSV/EPA text/track file.
         #[arg(long, default_value = "lap")]
         cycle: String,
-        /// Config file(s) overriding the defaults; later ones win.
-        #[arg(long)]
-        config: Vec<PathBuf>,
-        /// Override one key, e.g. `--set ambient.t_c=35`; repeatable; applied after files.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
+        #[command(flatten)]
+        cfg: ConfigArgs,
         /// TOML timeline of settings changes at simulated times.
         #[arg(long)]
         script: Option<PathBuf>,
@@ -80,12 +84,8 @@ enum Cmd {
         /// Cycle name or path.
         #[arg(long, default_value = "lap")]
         cycle: String,
-        /// Config file(s) overriding the defaults, for every variant.
-        #[arg(long)]
-        config: Vec<PathBuf>,
-        /// Applied to every variant, before its own overrides.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
+        #[command(flatten)]
+        cfg: ConfigArgs,
         /// Variant A: `KEY=VALUE,KEY=VALUE…` (empty: the defaults).
         #[arg(long, value_name = "KEY=VALUE,...")]
         a: Option<String>,
@@ -116,12 +116,8 @@ enum Cmd {
         /// A grid dimension `KEY=V1,V2,...` (repeatable).
         #[arg(long = "grid", value_name = "KEY=V1,V2,...")]
         grid: Vec<String>,
-        /// Config file(s) overriding the defaults, for every run.
-        #[arg(long)]
-        config: Vec<PathBuf>,
-        /// Applied to every run, before its climate and grid point.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
+        #[command(flatten)]
+        cfg: ConfigArgs,
         /// Worker threads (default: every core).
         #[arg(long)]
         jobs: Option<usize>,
@@ -166,16 +162,15 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         }
         Some(Cmd::Tui {
             cycle,
-            config,
-            sets,
+            cfg,
             record,
             out,
             rate,
         }) => {
             let opts = TuiOptions {
                 cycle,
-                configs: config,
-                sets,
+                configs: cfg.config,
+                sets: cfg.sets,
                 record,
                 out,
                 rate_hz: rate,
@@ -186,8 +181,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         }
         Some(Cmd::Compare {
             cycle,
-            config,
-            sets,
+            cfg,
             a,
             b,
             variants,
@@ -206,8 +200,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             }
             let opts = CompareOptions {
                 cycle,
-                configs: config,
-                sets,
+                configs: cfg.config,
+                sets: cfg.sets,
                 variants: vs,
                 at_s: at,
                 out: out.clone(),
@@ -228,8 +222,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             cycle,
             climate,
             grid,
-            config,
-            sets,
+            cfg,
             jobs,
             out,
             quiet,
@@ -247,8 +240,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             let opts = SweepOptions {
                 cycles: cycle,
                 climates: climate,
-                configs: config,
-                sets,
+                configs: cfg.config,
+                sets: cfg.sets,
                 grid,
                 jobs,
                 out: out.clone(),
@@ -301,8 +294,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         }
         Some(Cmd::Play {
             cycle,
-            config,
-            sets,
+            cfg,
             script,
             out,
             summary,
@@ -317,8 +309,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
             let opts = PlayOptions {
                 cycle,
-                configs: config,
-                sets,
+                configs: cfg.config,
+                sets: cfg.sets,
                 script,
                 out,
                 summary,
