@@ -46,6 +46,20 @@ impl Tmux {
             .to_string()
     }
 
+    /// The pid of cabin, the child of the pane's shell.
+    fn cabin_pid(&self) -> String {
+        let shell = self.format("#{pane_pid}");
+        let child = Command::new("pgrep").args(["-P", &shell]).output().unwrap();
+        let pid = String::from_utf8_lossy(&child.stdout)
+            .lines()
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_string();
+        assert!(!pid.is_empty(), "no cabin process under the pane's shell");
+        pid
+    }
+
     /// Wait until the screen satisfies `ok`, up to 10 s.
     fn wait(&self, what: &str, ok: impl Fn(&str) -> bool) -> String {
         let start = Instant::now();
@@ -137,15 +151,7 @@ fn sigterm_restores_the_terminal_and_flushes_the_trace() {
     );
     t.wait("the workbench", |s| s.contains("heat balance"));
     sleep(Duration::from_millis(2500));
-    let shell = t.format("#{pane_pid}");
-    let child = Command::new("pgrep").args(["-P", &shell]).output().unwrap();
-    let pid = String::from_utf8_lossy(&child.stdout)
-        .lines()
-        .next()
-        .unwrap_or("")
-        .trim()
-        .to_string();
-    assert!(!pid.is_empty(), "no cabin process under the pane's shell");
+    let pid = t.cabin_pid();
     Command::new("kill").args(["-TERM", &pid]).status().unwrap();
     t.wait("the exit", |s| s.contains("CABIN-EXITED-0"));
     assert_eq!(t.format("#{alternate_on}"), "0");
@@ -159,15 +165,7 @@ fn a_hang_up_ends_the_session() {
     // Killing the terminal's server hangs up the pty, as an SSH drop does.
     let t = Tmux::new("hup", &format!("{} tui --cycle us06; sleep 30", bin()));
     t.wait("the workbench", |s| s.contains("heat balance"));
-    let shell = t.format("#{pane_pid}");
-    let child = Command::new("pgrep").args(["-P", &shell]).output().unwrap();
-    let pid = String::from_utf8_lossy(&child.stdout)
-        .lines()
-        .next()
-        .unwrap_or("")
-        .trim()
-        .to_string();
-    assert!(!pid.is_empty());
+    let pid = t.cabin_pid();
     t.run(&["kill-server"]);
     let start = Instant::now();
     loop {

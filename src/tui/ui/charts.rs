@@ -2,7 +2,7 @@
 //! moving window, and the psychrometric chart with the loop's states moving on it.
 
 use crate::physics::psychro;
-use crate::tui::app::{App, WINDOW_S};
+use crate::tui::app::{App, Sample, WINDOW_S};
 use crate::tui::theme::Theme;
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -85,15 +85,39 @@ fn window(app: &App) -> [f64; 2] {
     [lo, lo + WINDOW_S]
 }
 
+/// A history series of the charts' window.
+fn series(app: &App, g: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    app.history.iter().map(|s| (s.t_s, g(s))).collect()
+}
+
+/// A chart over the moving window: datasets drawn in order, y bounds labelled.
+fn window_chart(
+    f: &mut Frame,
+    area: Rect,
+    app: &App,
+    th: &Theme,
+    title: Line,
+    data: Vec<Dataset>,
+    y: [f64; 2],
+) {
+    let chart = Chart::new(data)
+        .block(block(title))
+        .x_axis(Axis::default().bounds(window(app)).style(th.dim()))
+        .y_axis(
+            Axis::default()
+                .bounds(y)
+                .labels([format!("{:.0}", y[0]), format!("{:.0}", y[1])])
+                .style(th.dim()),
+        );
+    f.render_widget(chart, area);
+}
+
 /// Cabin, vent and ambient temperature and the set-point.
 pub fn thermal(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
-    let pick = |g: fn(&crate::tui::app::Sample) -> f64| -> Vec<(f64, f64)> {
-        app.history.iter().map(|s| (s.t_s, g(s))).collect()
-    };
-    let cabin = pick(|s| s.t_cabin_c);
-    let vent = pick(|s| s.t_vent_c);
-    let amb = pick(|s| s.t_amb_c);
-    let set = pick(|s| s.setpoint_c);
+    let cabin = series(app, |s| s.t_cabin_c);
+    let vent = series(app, |s| s.t_vent_c);
+    let amb = series(app, |s| s.t_amb_c);
+    let set = series(app, |s| s.setpoint_c);
     let sig = app.signals();
     let title = Line::from(vec![
         Span::styled(" °C ", th.title()),
@@ -103,35 +127,19 @@ pub fn thermal(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
         Span::styled(format!("set {:.1} ", sig.setpoint_c), th.setpoint()),
     ]);
     let y = bounds(&[&cabin, &vent, &amb, &set], 4.0);
-    let chart = Chart::new(vec![
+    let data = vec![
         ds(&amb, th.ambient()),
         ds(&set, th.setpoint()),
         ds(&vent, th.vent()),
         ds(&cabin, th.cabin()),
-    ])
-    .block(block(title))
-    .x_axis(Axis::default().bounds(window(app)).style(th.dim()))
-    .y_axis(
-        Axis::default()
-            .bounds(y)
-            .labels([format!("{:.0}", y[0]), format!("{:.0}", y[1])])
-            .style(th.dim()),
-    );
-    f.render_widget(chart, area);
+    ];
+    window_chart(f, area, app, th, title, data, y);
 }
 
 /// Cabin and vent relative humidity.
 pub fn humidity(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
-    let cabin: Vec<(f64, f64)> = app
-        .history
-        .iter()
-        .map(|s| (s.t_s, 100.0 * s.rh_cabin))
-        .collect();
-    let vent: Vec<(f64, f64)> = app
-        .history
-        .iter()
-        .map(|s| (s.t_s, 100.0 * s.rh_vent.min(1.0)))
-        .collect();
+    let cabin = series(app, |s| 100.0 * s.rh_cabin);
+    let vent = series(app, |s| 100.0 * s.rh_vent.min(1.0));
     let sig = app.signals();
     let title = Line::from(vec![
         Span::styled(" RH % ", th.title()),
@@ -142,21 +150,20 @@ pub fn humidity(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
         ),
         Span::raw(format!("· CO₂ {:.0} ppm ", sig.co2_ppm)),
     ]);
-    let chart = Chart::new(vec![ds(&vent, th.vent()), ds(&cabin, th.cabin())])
-        .block(block(title))
-        .x_axis(Axis::default().bounds(window(app)).style(th.dim()))
-        .y_axis(
-            Axis::default()
-                .bounds([0.0, 100.0])
-                .labels(["0", "100"])
-                .style(th.dim()),
-        );
-    f.render_widget(chart, area);
+    window_chart(
+        f,
+        area,
+        app,
+        th,
+        title,
+        vec![ds(&vent, th.vent()), ds(&cabin, th.cabin())],
+        [0.0, 100.0],
+    );
 }
 
 /// Cabin CO₂ over the window, with the ambient level.
 pub fn co2(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
-    let cabin: Vec<(f64, f64)> = app.history.iter().map(|s| (s.t_s, s.co2_ppm)).collect();
+    let cabin = series(app, |s| s.co2_ppm);
     let amb_ppm = app.engine.model.cfg.ambient.co2_ppm;
     let w = window(app);
     let amb = [(w[0], amb_ppm), (w[1], amb_ppm)];
@@ -167,16 +174,15 @@ pub fn co2(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
         Span::styled(format!("cabin {:.0} ", sig.co2_ppm), th.cabin()),
         Span::styled(format!("ambient {amb_ppm:.0} "), th.ambient()),
     ]);
-    let chart = Chart::new(vec![ds(&amb, th.ambient()), ds(&cabin, th.cabin())])
-        .block(block(title))
-        .x_axis(Axis::default().bounds(w).style(th.dim()))
-        .y_axis(
-            Axis::default()
-                .bounds(y)
-                .labels([format!("{:.0}", y[0]), format!("{:.0}", y[1])])
-                .style(th.dim()),
-        );
-    f.render_widget(chart, area);
+    window_chart(
+        f,
+        area,
+        app,
+        th,
+        title,
+        vec![ds(&amb, th.ambient()), ds(&cabin, th.cabin())],
+        y,
+    );
 }
 
 /// The psychrometric chart: saturation and RH lines, and the ambient, evaporator-outlet,
