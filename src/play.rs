@@ -4,7 +4,7 @@
 use crate::config::{Config, ConfigBuilder};
 use crate::cycle::{self, Cycle};
 use crate::engine::{Engine, Summary};
-use crate::output::csv::CsvWriter;
+use crate::output::csv::{CsvWriter, RowClock};
 use crate::script::Script;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -120,9 +120,8 @@ pub fn run_observed(
     let io_err = |e: std::io::Error| format!("{out_name}: {e}");
 
     let start = Instant::now();
-    let row_every_s = 1.0 / opts.rate_hz;
     let dt = engine.dt_s();
-    let mut next_row = 0u64;
+    let mut rows = RowClock::new(opts.rate_hz, dt);
     let mut next_event = 0usize;
     let mut interrupted = false;
     let progress = opts.progress && std::io::stderr().is_terminal() && engine.end_s() / dt > 2e5;
@@ -151,14 +150,11 @@ pub fn run_observed(
             next_event += 1;
         }
         engine.advance();
-        if t + 1e-6 * dt >= next_row as f64 * row_every_s {
+        if rows.take(t) {
             let s = engine.signals();
             observe(&s);
             if let Some(w) = csv.as_mut() {
                 w.write(&s).map_err(io_err)?;
-            }
-            while (next_row as f64) * row_every_s <= t + 1e-6 * dt {
-                next_row += 1;
             }
         }
         if engine.steps() & 0x3F == 0 {
@@ -186,7 +182,7 @@ pub fn run_observed(
     if !interrupted {
         // The final instant, so the trace ends at the cycle's end.
         let s = engine.signals();
-        if (next_row as f64) * row_every_s <= s.time_s + 1e-6 * dt {
+        if rows.take(s.time_s) {
             observe(&s);
             if let Some(w) = csv.as_mut() {
                 w.write(&s).map_err(io_err)?;

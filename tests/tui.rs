@@ -163,7 +163,8 @@ fn record_then_replay_is_identical() {
         dir.join("replay.csv"),
     );
     let mut a = app();
-    a.stream_csv(&live_csv, 1.0).unwrap();
+    // A rate that does not divide a second evenly: both sides must pick the same instants.
+    a.stream_csv(&live_csv, 2.5).unwrap();
     a.record_to(&script);
     let plan: [(u64, &[Action]); 5] = [
         (137, &[Action::ToggleRecirc]),
@@ -192,6 +193,7 @@ fn record_then_replay_is_identical() {
         cycle: "lap".into(),
         script: Some(script.clone()),
         out: Some(replay_csv.clone()),
+        rate_hz: 2.5,
         cycles_dir: PathBuf::from("cycles"),
         ..Default::default()
     };

@@ -106,6 +106,37 @@ fn values(s: &Signals) -> [f64; COLUMNS.len()] {
     ]
 }
 
+/// When trace rows are due: at whole multiples of `1/rate` simulated seconds (counted, not
+/// accumulated, so every consumer picks the same instants), each taken once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowClock {
+    every_s: f64,
+    next: u64,
+    /// Slack for the float time of a step, s.
+    tol_s: f64,
+}
+
+impl RowClock {
+    pub fn new(rate_hz: f64, dt_s: f64) -> RowClock {
+        RowClock {
+            every_s: 1.0 / rate_hz,
+            next: 0,
+            tol_s: 1e-6 * dt_s,
+        }
+    }
+
+    /// Whether a row is due at `t_s`; if so, the clock moves past it.
+    pub fn take(&mut self, t_s: f64) -> bool {
+        if t_s + self.tol_s < self.next as f64 * self.every_s {
+            return false;
+        }
+        while self.next as f64 * self.every_s <= t_s + self.tol_s {
+            self.next += 1;
+        }
+        true
+    }
+}
+
 /// Streams rows to any writer; memory stays one row.
 pub struct CsvWriter<W: Write> {
     w: W,
@@ -140,5 +171,21 @@ impl<W: Write> CsvWriter<W> {
 
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.w.flush()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RowClock;
+
+    #[test]
+    fn rows_fall_on_multiples_of_the_interval() {
+        // 2.5 Hz with dt 0.1 s: rows at 0, 0.4, 0.8, 1.2 … (float step times, counted rows).
+        let mut c = RowClock::new(2.5, 0.1);
+        let due: Vec<u64> = (0..=20).filter(|&n| c.take(n as f64 * 0.1)).collect();
+        assert_eq!(due, vec![0, 4, 8, 12, 16, 20]);
+        // A time asked twice gives one row.
+        let mut c = RowClock::new(1.0, 0.1);
+        assert!(c.take(0.0) && !c.take(0.0) && !c.take(0.5) && c.take(1.0));
     }
 }

@@ -7,7 +7,7 @@ use super::pacer::{Pacer, Plan};
 use crate::config::Config;
 use crate::cycle::{self, Cycle};
 use crate::engine::{Engine, Signals, Summary};
-use crate::output::csv::CsvWriter;
+use crate::output::csv::{CsvWriter, RowClock};
 use crate::physics::control::ControlMode;
 use crate::physics::convection::ConvectionModel;
 use crate::script::{Event, Script};
@@ -76,8 +76,7 @@ pub struct App {
     pub recorded: Vec<Event>,
     pub record_path: Option<PathBuf>,
     csv: Option<CsvWriter<BufWriter<File>>>,
-    next_row_s: f64,
-    rate_hz: f64,
+    rows: RowClock,
     pub status: String,
     pub summary: Option<Summary>,
     pub quit: bool,
@@ -110,8 +109,7 @@ impl App {
             recorded: Vec::new(),
             record_path: None,
             csv: None,
-            next_row_s: 0.0,
-            rate_hz: 1.0,
+            rows: RowClock::new(1.0, 0.1),
             status: String::new(),
             summary: None,
             quit: false,
@@ -131,7 +129,7 @@ impl App {
         self.csv = Some(
             CsvWriter::new(BufWriter::new(f)).map_err(|e| format!("{}: {e}", path.display()))?,
         );
-        self.rate_hz = rate_hz;
+        self.rows = RowClock::new(rate_hz, self.engine.dt_s());
         Ok(())
     }
 
@@ -192,15 +190,11 @@ impl App {
         let t = self.engine.steps() as f64 * self.engine.dt_s();
         self.engine.advance();
         if let Some(w) = self.csv.as_mut()
-            && t + 1e-6 >= self.next_row_s
+            && self.rows.take(t)
+            && let Err(e) = w.write(&self.engine.signals())
         {
-            if let Err(e) = w.write(&self.engine.signals()) {
-                self.status = format!("trace: {e}");
-                self.csv = None;
-            }
-            while self.next_row_s <= t + 1e-6 {
-                self.next_row_s += 1.0 / self.rate_hz;
-            }
+            self.status = format!("trace: {e}");
+            self.csv = None;
         }
         if self
             .history
@@ -241,9 +235,8 @@ impl App {
         if self.summary.is_none() {
             if let Some(w) = self.csv.as_mut() {
                 let s = self.engine.signals();
-                if self.next_row_s <= s.time_s + 1e-6 {
+                if self.rows.take(s.time_s) {
                     let _ = w.write(&s);
-                    self.next_row_s = f64::INFINITY;
                 }
                 let _ = w.flush();
             }
