@@ -6,7 +6,7 @@ use crate::cycle::route::{Pose, Route};
 use crate::cycle::{Cycle, CycleSample};
 use crate::physics::control::ControlMode;
 use crate::physics::economy;
-use crate::physics::model::{Applied, Kinematics, Model, StepOut};
+use crate::physics::model::{Flows, Kinematics, Model, StepOut, flow};
 use crate::physics::psychro;
 use crate::physics::vehicle::Powertrain;
 use crate::settings::Setting;
@@ -31,30 +31,22 @@ pub struct Signals {
     pub rh_vent: f64,
     pub t_evap_out_c: f64,
     pub setpoint_c: f64,
+    /// Vertical load on each wheel (front left, front right, rear left, rear right), N.
+    pub wheel_loads_n: [f64; 4],
     pub out: StepOut,
 }
 
 /// Running totals over the run, J and kg unless named otherwise.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Totals {
-    pub loads_j: [f64; 10],
-    pub evap_j: f64,
-    pub compressor_j: f64,
-    pub blower_j: f64,
-    pub heater_j: f64,
-    pub heater_elec_j: f64,
-    pub condensate_kg: f64,
-    pub fuel_hvac_kg: f64,
-    pub hvac_battery_j: f64,
-    pub drive_battery_j: f64,
-    pub wheel_pos_j: f64,
+    /// Every integrated flow (`model::flow::*`) times time: J, kg.
+    pub flows: Flows,
     pub residual_energy_j: f64,
     pub residual_energy_max_j: f64,
     pub residual_water_kg: f64,
     pub residual_water_max_kg: f64,
     pub residual_co2_kg: f64,
     pub residual_co2_max_kg: f64,
-    pub throughput_j: f64,
     pub t_cabin_max_c: f64,
     pub t_cabin_sum_c_s: f64,
     pub time_to_comfort_s: Option<f64>,
@@ -71,15 +63,20 @@ pub struct Engine {
     route: Route,
     dt_s: f64,
     steps: u64,
-    /// End of the run, s (the cycle's duration).
+    /// End of the run, s (the cycle's duration), and the steps it takes: the first n with
+    /// n·dt ≥ end.
     end_s: f64,
+    n_steps: u64,
     cycle_hint: usize,
     track_hint: usize,
     last_sample: CycleSample,
     last_pose: Pose,
     last_t_s: f64,
-    /// Kinematics at the end of the last step: the start of the next.
-    next: Option<(f64, Kinematics, CycleSample, Pose)>,
+    /// Kinematics at the end of the last step (at `next_t_s`): the start of the next.
+    next_t_s: f64,
+    next_k: Kinematics,
+    next_sample: CycleSample,
+    next_pose: Pose,
     pub totals: Totals,
     initial_energy_j: f64,
 }
@@ -99,12 +96,16 @@ impl Engine {
             dt_s,
             steps: 0,
             end_s,
+            n_steps: steps_to(end_s, dt_s),
             cycle_hint: 0,
             track_hint: 0,
             last_sample: CycleSample::default(),
             last_pose: Pose::default(),
             last_t_s: 0.0,
-            next: None,
+            next_t_s: f64::NAN,
+            next_k: Kinematics::default(),
+            next_sample: CycleSample::default(),
+            next_pose: Pose::default(),
             totals: Totals {
                 t_cabin_max_c: f64::NEG_INFINITY,
                 ..Default::default()
@@ -132,7 +133,7 @@ impl Engine {
     }
 
     pub fn finished(&self) -> bool {
-        self.time_s() >= self.end_s
+        self.steps >= self.n_steps
     }
 
     /// Kinematics at `t_s`, sampled forward from the last hints.
@@ -151,16 +152,17 @@ impl Engine {
         (k, s, pose)
     }
 
-    /// Kinematics at the start of a step at `t_s` (reusing the last step's end).
+    /// Kinematics at the start of a step at `t_s` (the last step's end, unless a step was
+    /// shortened or this is the first).
     fn kinematics(&mut self, t_s: f64) -> Kinematics {
-        let (k, s, pose) = match self.next.take() {
-            Some((t, k, s, p)) if t == t_s => (k, s, p),
-            _ => self.sample_at(t_s),
-        };
-        self.last_sample = s;
-        self.last_pose = pose;
+        if self.next_t_s != t_s {
+            (self.next_k, self.next_sample, self.next_pose) = self.sample_at(t_s);
+            self.next_t_s = t_s;
+        }
+        self.last_sample = self.next_sample;
+        self.last_pose = self.next_pose;
         self.last_t_s = t_s;
-        k
+        self.next_k
     }
 
     /// Evaluate the fluxes at the current state without advancing (fills `signals()` before
@@ -168,10 +170,7 @@ impl Engine {
     pub fn peek(&mut self) {
         let t = self.time_s();
         let k = self.kinematics(t);
-        let mut probe = self.model.clone();
-        probe.step(self.dt_s, &k, &k);
-        self.model.out = probe.out;
-        self.model.out.stored_energy_j = self.model.stored_energy_j();
+        self.model.show_current(self.dt_s, &k);
     }
 
     /// One fixed step (shortened to land exactly on the cycle's end). No-op when finished.
@@ -183,42 +182,45 @@ impl Engine {
         let dt = self.dt_s.min(self.end_s - t);
         let k0 = self.kinematics(t);
         let t1 = ((self.steps + 1) as f64 * self.dt_s).min(self.end_s);
-        let (k1, s1, p1) = self.sample_at(t1);
-        self.next = Some((t1, k1, s1, p1));
-        self.model.step(dt, &k0, &k1);
+        (self.next_k, self.next_sample, self.next_pose) = self.sample_at(t1);
+        self.next_t_s = t1;
+        self.model.step(dt, &k0, &self.next_k);
         self.steps += 1;
         let setpoint = self.model.cfg.control.setpoint_c;
-        accumulate(&mut self.totals, &self.model.applied, dt, t, setpoint);
+        let t_cabin_c = self.model.out_t_cabin_c();
+        accumulate(&mut self.totals, &self.model, t_cabin_c, dt, t, setpoint);
         if self.finished() {
             self.peek();
         }
     }
 }
 
-fn accumulate(tot: &mut Totals, o: &Applied, dt: f64, t: f64, setpoint_c: f64) {
-    for (acc, q) in tot.loads_j.iter_mut().zip(o.loads_w) {
-        *acc += q * dt;
+/// The first n with n·dt ≥ end (exactly as the step loop computes time).
+fn steps_to(end_s: f64, dt_s: f64) -> u64 {
+    let mut n = (end_s / dt_s).ceil().max(0.0) as u64;
+    while n > 0 && (n - 1) as f64 * dt_s >= end_s {
+        n -= 1;
     }
-    tot.evap_j += o.q_evap_w * dt;
-    tot.compressor_j += o.p_compressor_w * dt;
-    tot.blower_j += o.p_blower_w * dt;
-    tot.heater_j += o.q_heater_w * dt;
-    tot.heater_elec_j += o.p_heater_w * dt;
-    tot.condensate_kg += o.condensate_kg_s * dt;
-    tot.fuel_hvac_kg += o.fuel_hvac_kg_s * dt;
-    tot.hvac_battery_j += o.p_hvac_battery_w * dt;
-    tot.drive_battery_j += o.p_drive_battery_w * dt;
-    tot.wheel_pos_j += o.p_wheel_w.max(0.0) * dt;
-    tot.residual_energy_j += o.residual_energy_j;
-    tot.residual_energy_max_j = tot.residual_energy_max_j.max(o.residual_energy_j.abs());
-    tot.residual_water_kg += o.residual_water_kg;
-    tot.residual_water_max_kg = tot.residual_water_max_kg.max(o.residual_water_kg.abs());
-    tot.residual_co2_kg += o.residual_co2_kg;
-    tot.residual_co2_max_kg = tot.residual_co2_max_kg.max(o.residual_co2_kg.abs());
-    tot.throughput_j += o.throughput_energy_j;
-    tot.t_cabin_max_c = tot.t_cabin_max_c.max(o.t_cabin_c);
-    tot.t_cabin_sum_c_s += o.t_cabin_c * dt;
-    if tot.time_to_comfort_s.is_none() && (o.t_cabin_c - setpoint_c).abs() <= 1.0 {
+    while (n as f64 * dt_s) < end_s {
+        n += 1;
+    }
+    n
+}
+
+fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setpoint_c: f64) {
+    for (acc, f) in tot.flows.iter_mut().zip(&m.applied) {
+        *acc += f * dt;
+    }
+    let [r_e, r_w, r_c] = m.residuals;
+    tot.residual_energy_j += r_e;
+    tot.residual_energy_max_j = tot.residual_energy_max_j.max(r_e.abs());
+    tot.residual_water_kg += r_w;
+    tot.residual_water_max_kg = tot.residual_water_max_kg.max(r_w.abs());
+    tot.residual_co2_kg += r_c;
+    tot.residual_co2_max_kg = tot.residual_co2_max_kg.max(r_c.abs());
+    tot.t_cabin_max_c = tot.t_cabin_max_c.max(t_cabin_c);
+    tot.t_cabin_sum_c_s += t_cabin_c * dt;
+    if tot.time_to_comfort_s.is_none() && (t_cabin_c - setpoint_c).abs() <= 1.0 {
         tot.time_to_comfort_s = Some(t);
     }
 }
@@ -234,7 +236,7 @@ impl Engine {
     /// The signals of the instant the last step started from (or the current one before the
     /// first step and after the last).
     pub fn signals(&self) -> Signals {
-        let o = self.model.out;
+        let o = self.model.out();
         let p = self.model.p_pa();
         let s = &self.last_sample;
         Signals {
@@ -253,6 +255,11 @@ impl Engine {
             rh_vent: psychro::rh_from_w(o.vent.t_c, o.vent.w, p),
             t_evap_out_c: o.evap_out.t_c,
             setpoint_c: self.model.cfg.control.setpoint_c,
+            wheel_loads_n: self
+                .model
+                .cfg
+                .vehicle
+                .wheel_loads_n(s.accel_mps2, self.last_pose.a_lat_mps2),
             out: o,
         }
     }
@@ -265,7 +272,8 @@ impl Engine {
         let dist = self.last_sample.distance_m.max(0.0);
         let kj = |j: f64| j / 1e3;
         let ice = cfg.vehicle.powertrain == Powertrain::Ice;
-        let fuel_l = t.fuel_hvac_kg / cfg.engine.fuel_density_kg_l;
+        let f = &t.flows;
+        let fuel_l = f[flow::FUEL_HVAC] / cfg.engine.fuel_density_kg_l;
         let stored_change = self.model.stored_energy_j() - self.initial_energy_j;
         let sig = self.signals();
         Summary {
@@ -289,32 +297,32 @@ impl Engine {
                 self.model.t_cabin_c()
             },
             time_to_comfort_s: t.time_to_comfort_s,
-            q_met_kj: kj(t.loads_j[0]),
-            q_dir_kj: kj(t.loads_j[1]),
-            q_dif_kj: kj(t.loads_j[2]),
-            q_ref_kj: kj(t.loads_j[3]),
-            q_amb_kj: kj(t.loads_j[4]),
-            q_exh_kj: kj(t.loads_j[5]),
-            q_eng_kj: kj(t.loads_j[6]),
-            q_ven_kj: kj(t.loads_j[7]),
-            q_hvac_kj: kj(t.loads_j[8]),
-            q_tot_kj: kj(t.loads_j[9]),
-            e_evap_kj: kj(t.evap_j),
-            e_compressor_kj: kj(t.compressor_j),
-            e_blower_kj: kj(t.blower_j),
-            e_heater_kj: kj(t.heater_j),
-            e_heater_elec_kj: kj(t.heater_elec_j),
-            condensate_g: t.condensate_kg * 1e3,
-            fuel_hvac_g: ice.then_some(t.fuel_hvac_kg * 1e3),
+            q_met_kj: kj(f[0]),
+            q_dir_kj: kj(f[1]),
+            q_dif_kj: kj(f[2]),
+            q_ref_kj: kj(f[3]),
+            q_amb_kj: kj(f[4]),
+            q_exh_kj: kj(f[5]),
+            q_eng_kj: kj(f[6]),
+            q_ven_kj: kj(f[7]),
+            q_hvac_kj: kj(f[8]),
+            q_tot_kj: kj(f[9]),
+            e_evap_kj: kj(f[flow::EVAP]),
+            e_compressor_kj: kj(f[flow::COMPRESSOR]),
+            e_blower_kj: kj(f[flow::BLOWER]),
+            e_heater_kj: kj(f[flow::HEATER]),
+            e_heater_elec_kj: kj(f[flow::HEATER_ELEC]),
+            condensate_g: f[flow::CONDENSATE] * 1e3,
+            fuel_hvac_g: ice.then_some(f[flow::FUEL_HVAC] * 1e3),
             fuel_hvac_l: ice.then_some(fuel_l),
             fuel_hvac_l_per_100km: ice.then(|| economy::l_per_100km(fuel_l, dist)),
-            ev_hvac_kwh: (!ice).then_some(t.hvac_battery_j / 3.6e6),
-            ev_drive_kwh: (!ice).then_some(t.drive_battery_j / 3.6e6),
+            ev_hvac_kwh: (!ice).then_some(f[flow::HVAC_BATTERY] / 3.6e6),
+            ev_drive_kwh: (!ice).then_some(f[flow::DRIVE_BATTERY] / 3.6e6),
             ev_range_penalty_pct: (!ice)
-                .then(|| economy::range_penalty_pct(t.drive_battery_j, t.hvac_battery_j)),
+                .then(|| economy::range_penalty_pct(f[flow::DRIVE_BATTERY], f[flow::HVAC_BATTERY])),
             residual_energy_j: t.residual_energy_j,
             residual_energy_max_step_j: t.residual_energy_max_j,
-            residual_energy_rel: t.residual_energy_j.abs() / t.throughput_j.max(1.0),
+            residual_energy_rel: t.residual_energy_j.abs() / f[flow::THROUGHPUT].abs().max(1.0),
             residual_water_g: t.residual_water_kg * 1e3,
             residual_water_max_step_g: t.residual_water_max_kg * 1e3,
             residual_co2_g: t.residual_co2_kg * 1e3,

@@ -75,7 +75,7 @@ pub struct PlayResult {
 /// Run a playback. `stop` ends it early (Ctrl-C): outputs written so far are flushed and the
 /// summary covers the part that ran.
 pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> {
-    run_observed(opts, stop, &mut |_| {})
+    run_observed(opts, stop, None)
 }
 
 /// [`run`], calling `observe` with the signals of every output instant (each `1/rate`
@@ -83,7 +83,7 @@ pub fn run(opts: &PlayOptions, stop: &AtomicBool) -> Result<PlayResult, String> 
 pub fn run_observed(
     opts: &PlayOptions,
     stop: &AtomicBool,
-    observe: &mut dyn FnMut(&crate::engine::Signals),
+    mut observe: Option<&mut dyn FnMut(&crate::engine::Signals)>,
 ) -> Result<PlayResult, String> {
     if !(opts.rate_hz.is_finite() && opts.rate_hz > 0.0) {
         return Err(format!(
@@ -150,9 +150,12 @@ pub fn run_observed(
             next_event += 1;
         }
         engine.advance();
-        if rows.take(t) {
+        // Signals are assembled only for a consumer that takes them.
+        if rows.take(t) && (csv.is_some() || observe.is_some()) {
             let s = engine.signals();
-            observe(&s);
+            if let Some(f) = observe.as_mut() {
+                f(&s);
+            }
             if let Some(w) = csv.as_mut() {
                 w.write(&s).map_err(io_err)?;
             }
@@ -183,7 +186,9 @@ pub fn run_observed(
         // The final instant, so the trace ends at the cycle's end.
         let s = engine.signals();
         if rows.take(s.time_s) {
-            observe(&s);
+            if let Some(f) = observe.as_mut() {
+                f(&s);
+            }
             if let Some(w) = csv.as_mut() {
                 w.write(&s).map_err(io_err)?;
             }

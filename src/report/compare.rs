@@ -185,7 +185,7 @@ pub fn run(opts: &CompareOptions) -> Result<CompareResult, String> {
                         ..Default::default()
                     };
                     let mut trace = Trace::default();
-                    let r = play::run_observed(&po, stop, &mut |s| trace.push(s))
+                    let r = play::run_observed(&po, stop, Some(&mut |s| trace.push(s)))
                         .map_err(|e| format!("variant {}: {e}", v.name))?;
                     let p_pa = play::build_config(&po.configs, &po.sets)
                         .map(|c| c.ambient.p_pa)

@@ -1,16 +1,59 @@
-//! One evaluation of every heat, water and CO₂ flow at a state, and how evaluations combine.
+//! One evaluation of every heat, water and CO₂ flow at a state.
+//!
+//! The evaluation writes three flat records: the state's rates (what the integrator
+//! applies), the integrated flows (what the run's totals sum) and what only a consumer shows.
+//! The step combines evaluations as whole arrays; a `StepOut` is assembled only when asked.
 
-use super::memo::SunView;
-use super::{Derived, Kinematics, State, StepOut};
+use super::memo::{Solar, SunView};
+use super::state::{self as x, NX, State};
+use super::{Derived, Kinematics, StepOut};
 use crate::config::Config;
 use crate::physics::control;
 use crate::physics::control::Commands;
 use crate::physics::economy;
 use crate::physics::hvac::{self, Air};
 use crate::physics::powertrain::{t_engine_c, t_exhaust_c};
-use crate::physics::psychro::{self, cp_moist, h_liquid_j_kg, t_from_h};
+use crate::physics::psychro::{self, cp_moist, t_from_h};
 use crate::physics::surface::{Facing, N_SURF};
 use crate::physics::vehicle::Powertrain;
+
+/// Indices of the integrated flows (`Flows`): W, kg/s.
+pub mod flow {
+    /// The nine loads and their sum, in the order of `engine::LOAD_NAMES`.
+    pub const LOADS: usize = 10;
+    pub const Q_MET: usize = 0;
+    pub const Q_DIR: usize = 1;
+    pub const Q_DIF: usize = 2;
+    pub const Q_REF: usize = 3;
+    pub const Q_AMB: usize = 4;
+    pub const Q_EXH: usize = 5;
+    pub const Q_ENG: usize = 6;
+    pub const Q_VEN: usize = 7;
+    pub const Q_HVAC: usize = 8;
+    pub const Q_TOT: usize = 9;
+    pub const EVAP: usize = 10;
+    pub const COMPRESSOR: usize = 11;
+    pub const BLOWER: usize = 12;
+    pub const HEATER: usize = 13;
+    /// Electrical heater power (EV).
+    pub const HEATER_ELEC: usize = 14;
+    pub const CONDENSATE: usize = 15;
+    pub const FUEL_HVAC: usize = 16;
+    pub const HVAC_BATTERY: usize = 17;
+    pub const DRIVE_BATTERY: usize = 18;
+    /// Positive wheel power (traction).
+    pub const WHEEL_POS: usize = 19;
+    /// Energy (W), water and CO₂ (kg/s) crossing the boundary of cabin + body.
+    pub const BOUND_ENERGY: usize = 20;
+    pub const BOUND_WATER: usize = 21;
+    pub const BOUND_CO2: usize = 22;
+    /// Heat moving through the stores, W (the scale of the energy residual).
+    pub const THROUGHPUT: usize = 23;
+    pub const NF: usize = 24;
+}
+
+/// Integrated flows, indexed by `flow::*`.
+pub type Flows = [f64; flow::NF];
 
 /// Direct, diffuse and reflected sun on each surface, W (its area included). Surface
 /// bearings follow the vehicle's yaw.
@@ -52,44 +95,92 @@ pub(super) fn irradiance(d: &Derived, rho_g: f64, view: &SunView) -> [[f64; 3]; 
     out
 }
 
-/// Time derivatives of the continuous state.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(super) struct Rates {
-    h_cabin: f64,
-    w_cabin: f64,
-    c_co2: f64,
-    t_mass: f64,
-    t_surf: [f64; N_SURF],
-    t_sol: [[f64; 3]; N_SURF],
-    t_coolant: f64,
-}
-
-impl Rates {
-    pub(super) fn apply(&self, s: &mut State, dt: f64) {
-        s.h_cabin_j_kg += self.h_cabin * dt;
-        s.w_cabin += self.w_cabin * dt;
-        s.c_co2 += self.c_co2 * dt;
-        s.t_mass_c += self.t_mass * dt;
-        for (t, r) in s.t_surf_c.iter_mut().zip(self.t_surf) {
-            *t += r * dt;
-        }
-        for (rises, rates) in s.t_sol_k.iter_mut().zip(self.t_sol) {
-            for (t, r) in rises.iter_mut().zip(rates) {
-                *t += r * dt;
-            }
-        }
-        s.t_coolant_c += self.t_coolant * dt;
-    }
+/// What only a consumer shows of an evaluation (the rest is in its flows).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Shown {
+    /// The state evaluated at.
+    pub(super) t_cabin_c: f64,
+    pub(super) w_cabin: f64,
+    pub(super) c_co2: f64,
+    pub(super) t_mass_c: f64,
+    pub(super) t_surf_c: [f64; N_SURF],
+    pub(super) t_coolant_c: f64,
+    pub(super) fan_kg_s: f64,
+    pub(super) recirc_frac: f64,
+    pub(super) blend: f64,
+    pub(super) pitch_deg: f64,
+    pub(super) roll_deg: f64,
+    pub(super) gear: usize,
+    pub(super) t_amb_c: f64,
+    pub(super) h_out_w_m2k: f64,
+    pub(super) q_ven_sens_w: f64,
+    pub(super) q_hvac_fresh_w: f64,
+    pub(super) vent: Air,
+    pub(super) evap_out: Air,
+    pub(super) ac: bool,
+    pub(super) infiltration_kg_s: f64,
+    pub(super) p_wheel_w: f64,
+    pub(super) rpm: f64,
 }
 
 /// One evaluation of every flux at a state.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Eval {
-    pub(super) rates: Rates,
-    pub(super) out: StepOut,
-    /// Energy (W), water (kg/s) and CO₂ (kg/s) crossing the boundary of cabin + body.
-    pub(super) boundary: [f64; 3],
-    pub(super) throughput_w: f64,
+    pub(super) rates: [f64; NX],
+    pub(super) flows: Flows,
+    pub(super) shown: Shown,
+}
+
+impl Eval {
+    /// The consumer's record of this evaluation, with the stored energy after its step.
+    pub(super) fn step_out(&self, stored_energy_j: f64) -> StepOut {
+        use flow::*;
+        let (f, s) = (&self.flows, &self.shown);
+        StepOut {
+            t_cabin_c: s.t_cabin_c,
+            w_cabin: s.w_cabin,
+            c_co2: s.c_co2,
+            t_mass_c: s.t_mass_c,
+            t_surf_c: s.t_surf_c,
+            t_coolant_c: s.t_coolant_c,
+            gear: s.gear,
+            pitch_deg: s.pitch_deg,
+            roll_deg: s.roll_deg,
+            t_amb_c: s.t_amb_c,
+            h_out_w_m2k: s.h_out_w_m2k,
+            q_met_w: f[Q_MET],
+            q_dir_w: f[Q_DIR],
+            q_dif_w: f[Q_DIF],
+            q_ref_w: f[Q_REF],
+            q_amb_w: f[Q_AMB],
+            q_exh_w: f[Q_EXH],
+            q_eng_w: f[Q_ENG],
+            q_ven_w: f[Q_VEN],
+            q_ven_sens_w: s.q_ven_sens_w,
+            q_hvac_w: f[Q_HVAC],
+            q_hvac_fresh_w: s.q_hvac_fresh_w,
+            q_tot_w: f[Q_TOT],
+            vent: s.vent,
+            evap_out: s.evap_out,
+            fan_kg_s: s.fan_kg_s,
+            recirc_frac: s.recirc_frac,
+            blend: s.blend,
+            ac: s.ac,
+            infiltration_kg_s: s.infiltration_kg_s,
+            q_evap_w: f[EVAP],
+            condensate_kg_s: f[CONDENSATE],
+            q_heater_w: f[HEATER],
+            p_compressor_w: f[COMPRESSOR],
+            p_blower_w: f[BLOWER],
+            p_heater_w: f[HEATER_ELEC],
+            fuel_hvac_kg_s: f[FUEL_HVAC],
+            p_hvac_battery_w: f[HVAC_BATTERY],
+            p_wheel_w: s.p_wheel_w,
+            p_drive_battery_w: f[DRIVE_BATTERY],
+            rpm: s.rpm,
+            stored_energy_j,
+        }
+    }
 }
 
 /// Every flux at state `s` under kinematics `k`, with the step's discrete inputs held.
@@ -101,72 +192,77 @@ pub(super) fn eval(
     k: &Kinematics,
     cmd: &Commands,
     ideal: bool,
-    irr: &[[f64; 3]; N_SURF],
-    gear: usize,
+    sol: &Solar,
     h_o: f64,
     dst: &mut Eval,
 ) {
     let inv_h_o = 1.0 / h_o;
-    let t_c = t_from_h(s.h_cabin_j_kg, s.w_cabin);
+    let xs = &s.x;
+    let (h_cabin, w_cabin, c_co2) = (xs[x::H_CABIN], xs[x::W_CABIN], xs[x::C_CO2]);
+    let t_c = t_from_h(h_cabin, w_cabin);
     let amb = d.amb;
+    let rates = &mut dst.rates;
 
-    let air_speed = k.speed_mps + cfg.convection.wind_mps;
-
-    // Solar heat through a surface is told apart from ambient heat by superposition: the
-    // node equation is linear, so the node's temperature is the sum of a part driven by
-    // each sun component (starting at 0) and the rest. What each part pushes into the
-    // cabin is that load; the ambient load is what the rest pushes.
-    let (mut q_sol, mut q_in_sum, mut q_out_sum) = ([0.0; 3], 0.0, 0.0);
-    let (mut abs_sum, mut trans_sum) = (0.0, 0.0);
-    let mut rate_surf = [0.0; N_SURF];
-    let mut rate_sol = [[0.0; 3]; N_SURF];
-    for (i, sc) in d.surf.iter().enumerate() {
-        let irr_w = irr[i];
-        let g_out = sc.area_m2 / (inv_h_o + sc.r_half);
-        let g_in = d.g_in[i];
-        let t_s = s.t_surf_c[i];
-        let q_out = g_out * (amb.t_c - t_s);
-        let q_in = g_in * (t_s - t_c);
-        let mut absorbed = 0.0;
-        for c in 0..3 {
-            let a = sc.absorptivity * irr_w[c];
-            let tr = sc.transmissivity * irr_w[c];
-            let rise = s.t_sol_k[i][c];
-            q_sol[c] += tr + g_in * rise;
-            rate_sol[i][c] = (a - (g_out + g_in) * rise) * d.inv_c[i];
-            absorbed += a;
-            trans_sum += tr;
-        }
+    // Body surfaces. Solar heat through a surface is told apart from ambient heat by
+    // superposition: the node equation is linear, so its temperature is the sum of a part
+    // driven by each sun component (starting at 0) and the rest. What each part pushes into
+    // the cabin is that load; the ambient load is what the rest pushes.
+    let (mut q_in_sum, mut q_out_sum) = (0.0, 0.0);
+    let mut decay = [0.0; N_SURF];
+    let t_surf: &[f64; N_SURF] = xs[x::T_SURF..x::T_SOL].try_into().unwrap();
+    let (r_head, r_sol) = rates.split_at_mut(x::T_SOL);
+    let r_surf: &mut [f64; N_SURF] = (&mut r_head[x::T_SURF..]).try_into().unwrap();
+    for i in 0..N_SURF {
+        let g_out = d.area_m2[i] / (inv_h_o + d.r_half[i]);
+        let q_out = g_out * (amb.t_c - t_surf[i]);
+        let q_in = d.g_in[i] * (t_surf[i] - t_c);
         q_in_sum += q_in;
         q_out_sum += q_out;
-        abs_sum += absorbed;
-        rate_surf[i] = (q_out + absorbed - q_in) * d.inv_c[i];
+        r_surf[i] = (q_out - q_in) * d.inv_c[i] + sol.abs_k_s[i];
+        decay[i] = (g_out + d.g_in[i]) * d.inv_c[i];
+    }
+    let mut q_sol = sol.trans_w;
+    let rises = xs[x::T_SOL..x::T_COOLANT].chunks_exact(N_SURF);
+    let parts = r_sol.chunks_exact_mut(N_SURF);
+    for (((q, rise), rate), abs) in q_sol
+        .iter_mut()
+        .zip(rises)
+        .zip(parts)
+        .zip(&sol.abs_part_k_s)
+    {
+        for i in 0..N_SURF {
+            *q += d.g_in[i] * rise[i];
+            rate[i] = abs[i] - decay[i] * rise[i];
+        }
     }
     let [q_dir, q_dif, q_ref] = q_sol;
     // What the surfaces push in minus their solar parts (transmitted sun goes to the mass).
-    let q_amb = q_in_sum - (q_dir + q_dif + q_ref - trans_sum);
-    let q_mass_to_air = d.ha_mass_w_k * (s.t_mass_c - t_c);
+    let q_amb = q_in_sum - (q_dir + q_dif + q_ref - sol.trans_sum_w);
+    let q_mass_to_air = d.ha_mass_w_k * (xs[x::T_MASS] - t_c);
 
     // Powertrain heat through firewall and tunnel.
+    let gear = s.gear;
     let rpm = cfg.vehicle.rpm(gear, k.speed_mps);
-    let (q_exh, q_eng) = match cfg.vehicle.powertrain {
-        Powertrain::Ice => (
-            cfg.engine.exhaust_area_m2 * cfg.engine.exhaust_u_w_m2k * (t_exhaust_c(rpm) - t_c),
-            cfg.engine.engine_area_m2 * cfg.engine.engine_u_w_m2k * (t_engine_c(rpm) - t_c),
-        ),
-        Powertrain::Ev => (0.0, 0.0),
+    let ice = cfg.vehicle.powertrain == Powertrain::Ice;
+    let (q_exh, q_eng) = if ice {
+        (
+            d.exhaust_ua_w_k * (t_exhaust_c(rpm) - t_c),
+            d.engine_ua_w_k * (t_engine_c(rpm) - t_c),
+        )
+    } else {
+        (0.0, 0.0)
     };
 
     // Leakage.
+    let air_speed = k.speed_mps + cfg.convection.wind_mps;
     let m_inf = (d.leak_per_mps * air_speed.abs()).max(cfg.ventilation.infiltration_min_kg_s);
-    let q_ven = m_inf * (amb.h_j_kg - s.h_cabin_j_kg);
-    let q_ven_sens = m_inf * cp_moist(s.w_cabin) * (amb.t_c - t_c);
+    let q_ven = m_inf * (amb.h_j_kg - h_cabin);
 
     // The loop.
     let cabin_air = Air {
         t_c,
-        w: s.w_cabin,
-        h_j_kg: s.h_cabin_j_kg,
+        w: w_cabin,
+        h_j_kg: h_cabin,
     };
     let m = s.fan_kg_s;
     let r = s.recirc_frac;
@@ -186,14 +282,14 @@ pub(super) fn eval(
         // The thesis's ideal AC: a sensible source in the supply duct sized so the cabin
         // follows the pull-down; the air passes the box otherwise unconditioned. Latent
         // gains change the enthalpy, not the temperature, so they leave "other loads".
-        let supply = m * (blown.h_j_kg - s.h_cabin_j_kg);
-        let dw_rate = m * (blown.w - s.w_cabin) + m_inf * (amb.w - s.w_cabin) + d.moisture_kg_s;
+        let supply = m * (blown.h_j_kg - h_cabin);
+        let dw_rate = m * (blown.w - w_cabin) + m_inf * (amb.w - w_cabin) + d.moisture_kg_s;
         let latent = dw_rate * psychro::h_vapour_j_kg(t_c);
         let others =
             d.q_met_w + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven + supply - latent;
         q_ideal = control::ideal_q_w(
             others,
-            d.m_da_kg * cp_moist(s.w_cabin) + d.c_mass_j_k,
+            d.m_da_kg * cp_moist(w_cabin) + d.c_mass_j_k,
             t_c,
             cfg.control.setpoint_c,
             d.tc_ideal_s,
@@ -217,9 +313,10 @@ pub(super) fn eval(
             q_evap = ev.q_w;
             cond = ev.condensate_kg_s;
         }
-        let (t_hot, q_hot_max) = match cfg.vehicle.powertrain {
-            Powertrain::Ice => (s.t_coolant_c, f64::INFINITY),
-            Powertrain::Ev => (cfg.ev.t_supply_c, cfg.ev.heater_q_max_w),
+        let (t_hot, q_hot_max) = if ice {
+            (xs[x::T_COOLANT], f64::INFINITY)
+        } else {
+            (cfg.ev.t_supply_c, cfg.ev.heater_q_max_w)
         };
         q_heater = hvac::heater_core_q(
             s.blend * m,
@@ -236,166 +333,117 @@ pub(super) fn eval(
             evap_out.h_j_kg + (q_heater + q_ideal.min(0.0)) / m,
             evap_out.w,
         );
-        (v, m * (v.h_j_kg - s.h_cabin_j_kg))
+        (v, m * (v.h_j_kg - h_cabin))
     } else {
         (cabin_air, q_ideal)
     };
-    let c_vent = s.c_co2 + (1.0 - r) * (d.c_amb - s.c_co2);
+    let c_vent = c_co2 + (1.0 - r) * (d.c_amb - c_co2);
     let m_fresh = (1.0 - r) * m;
-    let q_hvac_fresh = m_fresh * (amb.h_j_kg - s.h_cabin_j_kg);
-
-    let q_tot = d.q_met_w + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven + q_hvac;
 
     // Economy.
     let p_comp = if q_evap > 0.0 { q_evap / d.cop } else { 0.0 };
     let p_wheel = cfg.vehicle.road_load_n(k.speed_mps, k.accel_mps2, k.grade) * k.speed_mps;
-    let (fuel, p_heater_elec, p_hvac_bat, p_drive_bat) = match cfg.vehicle.powertrain {
-        Powertrain::Ice => (
+    let (fuel, p_heater_elec, p_hvac_bat, p_drive_bat) = if ice {
+        (
             economy::fuel_kg_s(&cfg.engine, p_comp, p_blower),
             0.0,
             0.0,
             0.0,
-        ),
-        Powertrain::Ev => {
-            let ph = q_heater / d.ev_cop;
-            let drive = economy::battery_drive_w(
-                p_wheel,
-                cfg.vehicle.drivetrain_eff,
-                cfg.vehicle.regen_eff,
-            ) + cfg.vehicle.ev_aux_w;
-            (0.0, ph, p_comp + p_blower + ph, drive)
-        }
+        )
+    } else {
+        let ph = q_heater / d.ev_cop;
+        let drive =
+            economy::battery_drive_w(p_wheel, cfg.vehicle.drivetrain_eff, cfg.vehicle.regen_eff)
+                + cfg.vehicle.ev_aux_w;
+        (0.0, ph, p_comp + p_blower + ph, drive)
     };
 
-    // Rates of the cabin air, humidity, CO₂, interior, body and coolant.
-    let m_da = d.m_da_kg;
+    // Rates of the cabin air, humidity, CO₂, interior and coolant.
+    let inv_m_da = d.inv_m_da;
     let q_air = q_hvac + q_ven + q_in_sum + q_mass_to_air + d.q_met_w + q_exh + q_eng;
-    let dw_rate = m * (vent.w - s.w_cabin) + m_inf * (amb.w - s.w_cabin) + d.moisture_kg_s;
-    let dc_rate = m * (c_vent - s.c_co2) + m_inf * (d.c_amb - s.c_co2) + d.co2_kg_s;
-    let t_coolant = if cfg.vehicle.powertrain == Powertrain::Ice {
+    let dw_rate = m * (vent.w - w_cabin) + m_inf * (amb.w - w_cabin) + d.moisture_kg_s;
+    let dc_rate = m * (c_vent - c_co2) + m_inf * (d.c_amb - c_co2) + d.co2_kg_s;
+    rates[x::H_CABIN] = q_air * inv_m_da;
+    rates[x::W_CABIN] = dw_rate * inv_m_da;
+    rates[x::C_CO2] = dc_rate * inv_m_da;
+    rates[x::T_MASS] = (sol.trans_sum_w - q_mass_to_air) * d.inv_c_mass;
+    rates[x::T_COOLANT] = if ice {
         // Warm-up: waste heat in, heater core and radiator out.
         let e = &cfg.engine;
         let p_shaft =
             p_wheel.max(0.0) / cfg.vehicle.drivetrain_eff + p_comp + p_blower / e.alternator_eff;
         let q_waste = e.coolant_fraction * (e.idle_fuel_w + p_shaft / e.eta_marginal);
-        let q_rad = e.radiator_w_k * (s.t_coolant_c - e.thermostat_c).max(0.0);
+        let q_rad = e.radiator_w_k * (xs[x::T_COOLANT] - e.thermostat_c).max(0.0);
         (q_waste - q_heater - q_rad) / e.coolant_capacity_j_k
     } else {
         0.0
     };
-    let rates = Rates {
-        h_cabin: q_air / m_da,
-        w_cabin: dw_rate / m_da,
-        c_co2: dc_rate / m_da,
-        t_mass: (trans_sum - q_mass_to_air) / d.c_mass_j_k,
-        t_surf: rate_surf,
-        t_sol: rate_sol,
-        t_coolant,
-    };
 
     // Boundary flows of cabin air, interior and body, summed on their own.
-    let h_cond = h_liquid_j_kg(cfg.hvac.t_evap_c);
     let m_out = m_fresh + m_inf; // dry air leaving = fresh air entering
-    let loop_boundary = m_fresh * amb.h_j_kg - m_fresh * cabin_air.h_j_kg + p_blower + q_heater
-        - q_evap
-        - cond * h_cond;
-    let boundary = q_out_sum + abs_sum + trans_sum + d.q_met_w + q_exh + q_eng + m_inf * amb.h_j_kg
-        - m_inf * cabin_air.h_j_kg
+    let loop_boundary =
+        m_fresh * amb.h_j_kg - m_fresh * h_cabin + p_blower + q_heater - q_evap - cond * d.h_cond;
+    let boundary = q_out_sum
+        + sol.abs_sum_w
+        + sol.trans_sum_w
+        + d.q_met_w
+        + q_exh
+        + q_eng
+        + m_inf * amb.h_j_kg
+        - m_inf * h_cabin
         + loop_boundary;
-    let water_boundary = m_out * amb.w - m_out * s.w_cabin + d.moisture_kg_s - cond;
-    let co2_boundary = m_out * d.c_amb - m_out * s.c_co2 + d.co2_kg_s;
+    let water_boundary = m_out * amb.w - m_out * w_cabin + d.moisture_kg_s - cond;
+    let co2_boundary = m_out * d.c_amb - m_out * c_co2 + d.co2_kg_s;
 
-    let o = &mut dst.out;
-    macro_rules! set {
-        ($($f:ident = $v:expr),* $(,)?) => { $( o.$f = $v; )* };
-    }
-    set!(
-        t_amb_c = amb.t_c,
-        h_out_w_m2k = h_o,
-        q_met_w = d.q_met_w,
-        q_dir_w = q_dir,
-        q_dif_w = q_dif,
-        q_ref_w = q_ref,
-        q_amb_w = q_amb,
-        q_exh_w = q_exh,
-        q_eng_w = q_eng,
-        q_ven_w = q_ven,
-        q_ven_sens_w = q_ven_sens,
-        q_hvac_w = q_hvac,
-        q_hvac_fresh_w = q_hvac_fresh,
-        q_tot_w = q_tot,
-        vent = vent,
-        evap_out = evap_out,
-        ac = ac_on,
-        infiltration_kg_s = m_inf,
-        q_evap_w = q_evap,
-        condensate_kg_s = cond,
-        q_heater_w = q_heater,
-        p_compressor_w = p_comp,
-        p_blower_w = p_blower,
-        p_heater_w = p_heater_elec,
-        fuel_hvac_kg_s = fuel,
-        p_hvac_battery_w = p_hvac_bat,
-        p_wheel_w = p_wheel,
-        p_drive_battery_w = p_drive_bat,
-        rpm = rpm,
-    );
-    dst.rates = rates;
-    dst.boundary = [boundary, water_boundary, co2_boundary];
-    dst.throughput_w = q_out_sum.abs() + abs_sum + q_in_sum.abs() + q_air.abs();
-}
-
-/// The flows a step applied, weighted over its evaluations: what the run's totals integrate.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Applied {
-    /// The nine loads and their sum, W, in the order of `engine::LOAD_NAMES`.
-    pub loads_w: [f64; 10],
-    pub q_evap_w: f64,
-    pub p_compressor_w: f64,
-    pub p_blower_w: f64,
-    pub q_heater_w: f64,
-    pub p_heater_w: f64,
-    pub condensate_kg_s: f64,
-    pub fuel_hvac_kg_s: f64,
-    pub p_hvac_battery_w: f64,
-    pub p_drive_battery_w: f64,
-    pub p_wheel_w: f64,
-    /// This step's conservation residuals: J, kg water, kg CO₂, and the heat that moved, J.
-    pub residual_energy_j: f64,
-    pub residual_water_kg: f64,
-    pub residual_co2_kg: f64,
-    pub throughput_energy_j: f64,
-    /// Cabin temperature at the step's start, °C.
-    pub t_cabin_c: f64,
-}
-
-impl Applied {
-    /// Set to `w` times an evaluation's flows (`add` more for a weighted sum).
-    pub(super) fn set(&mut self, o: &StepOut, w: f64) {
-        *self = Applied {
-            t_cabin_c: self.t_cabin_c,
-            ..Default::default()
-        };
-        self.add(o, w);
-    }
-
-    pub(super) fn add(&mut self, o: &StepOut, w: f64) {
-        let loads = [
-            o.q_met_w, o.q_dir_w, o.q_dif_w, o.q_ref_w, o.q_amb_w, o.q_exh_w, o.q_eng_w, o.q_ven_w,
-            o.q_hvac_w, o.q_tot_w,
-        ];
-        for (a, q) in self.loads_w.iter_mut().zip(loads) {
-            *a += w * q;
-        }
-        self.q_evap_w += w * o.q_evap_w;
-        self.p_compressor_w += w * o.p_compressor_w;
-        self.p_blower_w += w * o.p_blower_w;
-        self.q_heater_w += w * o.q_heater_w;
-        self.p_heater_w += w * o.p_heater_w;
-        self.condensate_kg_s += w * o.condensate_kg_s;
-        self.fuel_hvac_kg_s += w * o.fuel_hvac_kg_s;
-        self.p_hvac_battery_w += w * o.p_hvac_battery_w;
-        self.p_drive_battery_w += w * o.p_drive_battery_w;
-        self.p_wheel_w += w * o.p_wheel_w;
-    }
+    let q_tot = d.q_met_w + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven + q_hvac;
+    dst.flows = [
+        d.q_met_w,
+        q_dir,
+        q_dif,
+        q_ref,
+        q_amb,
+        q_exh,
+        q_eng,
+        q_ven,
+        q_hvac,
+        q_tot,
+        q_evap,
+        p_comp,
+        p_blower,
+        q_heater,
+        p_heater_elec,
+        cond,
+        fuel,
+        p_hvac_bat,
+        p_drive_bat,
+        p_wheel.max(0.0),
+        boundary,
+        water_boundary,
+        co2_boundary,
+        q_out_sum.abs() + sol.abs_sum_w + q_in_sum.abs() + q_air.abs(),
+    ];
+    dst.shown = Shown {
+        t_cabin_c: t_c,
+        w_cabin,
+        c_co2,
+        t_mass_c: xs[x::T_MASS],
+        t_surf_c: std::array::from_fn(|i| xs[x::T_SURF + i]),
+        t_coolant_c: xs[x::T_COOLANT],
+        fan_kg_s: m,
+        recirc_frac: r,
+        blend: s.blend,
+        pitch_deg: s.pitch_deg,
+        roll_deg: s.roll_deg,
+        gear,
+        t_amb_c: amb.t_c,
+        h_out_w_m2k: h_o,
+        q_ven_sens_w: m_inf * cp_moist(w_cabin) * (amb.t_c - t_c),
+        q_hvac_fresh_w: m_fresh * (amb.h_j_kg - h_cabin),
+        vent,
+        evap_out,
+        ac: ac_on,
+        infiltration_kg_s: m_inf,
+        p_wheel_w: p_wheel,
+        rpm,
+    };
 }

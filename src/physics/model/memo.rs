@@ -1,14 +1,46 @@
 //! Helpers of the step: the sun's trigonometry for a heading, outside convection memoised
 //! by speed.
 
+use super::Derived;
 use crate::config::Config;
 use crate::physics::sun::SunState;
 use crate::physics::surface::N_SURF;
 
 /// Sun azimuth, altitude and vehicle yaw: what surface irradiance depends on.
 pub(super) type SunKey = (f64, f64, f64);
-/// Direct, diffuse and reflected sun on each surface, W.
-pub(super) type Irradiance = [[f64; 3]; N_SURF];
+
+/// The sun on the body for one (sun, heading), in the forms the step uses: what each surface
+/// absorbs (as a heating rate of its node) and what the glass lets through.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct Solar {
+    /// Absorbed per surface, all components, over its heat capacity, K/s.
+    pub(super) abs_k_s: [f64; N_SURF],
+    /// Absorbed per component (direct, diffuse, reflected) and surface, K/s.
+    pub(super) abs_part_k_s: [[f64; N_SURF]; 3],
+    /// Transmitted through all glass per component, W.
+    pub(super) trans_w: [f64; 3],
+    pub(super) abs_sum_w: f64,
+    pub(super) trans_sum_w: f64,
+}
+
+impl Solar {
+    /// From the direct, diffuse and reflected sun on each surface, W.
+    pub(super) fn new(d: &Derived, irr_w: &[[f64; 3]; N_SURF]) -> Solar {
+        let mut s = Solar::default();
+        for (i, (sc, e)) in d.surf.iter().zip(irr_w).enumerate() {
+            for (c, &e_w) in e.iter().enumerate() {
+                let a = sc.absorptivity * e_w;
+                let tr = sc.transmissivity * e_w;
+                s.abs_part_k_s[c][i] = a * d.inv_c[i];
+                s.abs_k_s[i] += a * d.inv_c[i];
+                s.trans_w[c] += tr;
+                s.abs_sum_w += a;
+                s.trans_sum_w += tr;
+            }
+        }
+        s
+    }
+}
 
 /// The sun as one stage sees it: altitude and relative-azimuth sines and cosines.
 #[derive(Debug, Clone, Copy, Default)]

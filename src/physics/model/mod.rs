@@ -6,17 +6,20 @@
 
 mod flux;
 mod memo;
+pub mod state;
 
 use super::control::{self, Commands, ControlMode, Pi};
 use super::hvac::Air;
-use super::psychro::{self, cp_moist, enthalpy_j_kg, t_from_h};
+use super::psychro::{self, cp_moist, enthalpy_j_kg, h_liquid_j_kg};
 use super::sun::{SunDay, SunState};
 use super::surface::{FACINGS, N_SURF, SurfaceConst};
 use super::vehicle::Powertrain;
 use crate::config::{Config, Integrator};
-pub use flux::Applied;
 use flux::{Eval, eval, irradiance};
-use memo::{HCache, Irradiance, SunKey, SunView};
+pub use flux::{Flows, flow};
+use memo::{HCache, Solar, SunKey, SunView};
+pub use state::State;
+use state::{NX, T_COOLANT, T_MASS, T_SURF};
 
 /// What the drive cycle and route give the model at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -31,31 +34,6 @@ pub struct Kinematics {
     pub grade: f64,
     /// Yaw of the vehicle, radians counter-clockwise from east.
     pub yaw_rad: f64,
-}
-
-/// The model's state.
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    /// Cabin air enthalpy, J per kg dry air; humidity ratio, kg/kg; CO₂ mass ratio, kg/kg.
-    pub h_cabin_j_kg: f64,
-    pub w_cabin: f64,
-    pub c_co2: f64,
-    pub t_mass_c: f64,
-    pub t_surf_c: [f64; N_SURF],
-    /// The parts of each surface temperature driven by direct, diffuse and reflected sun, K.
-    pub t_sol_k: [[f64; 3]; N_SURF],
-    /// Actuator positions after their lags.
-    pub fan_kg_s: f64,
-    pub recirc_frac: f64,
-    pub blend: f64,
-    pub t_coolant_c: f64,
-    pub gear: usize,
-    pub pitch_deg: f64,
-    pub roll_deg: f64,
-    pub pi: Pi,
-    /// The sun, refreshed once per simulated second (it moves 0.004° a second).
-    sun: SunState,
-    sun_t_s: f64,
 }
 
 /// Everything one step computed: loads, flows, powers. Signed: positive heats the cabin.
@@ -106,8 +84,7 @@ pub struct StepOut {
     pub p_wheel_w: f64,
     pub p_drive_battery_w: f64,
     pub rpm: f64,
-    pub wheel_loads_n: [f64; 4],
-    /// Stored energy, water and CO₂ after the step (for the run's relative residuals).
+    /// Stored energy after the step, J.
     pub stored_energy_j: f64,
 }
 
@@ -136,6 +113,16 @@ pub(super) struct Derived {
     pub(super) inv_c: [f64; N_SURF],
     pub(super) pr3: f64,
     pub(super) leak_per_mps: f64,
+    /// Surface areas, m², and half conduction resistances, m² K/W (as arrays for the loop).
+    pub(super) area_m2: [f64; N_SURF],
+    pub(super) r_half: [f64; N_SURF],
+    pub(super) inv_m_da: f64,
+    pub(super) inv_c_mass: f64,
+    /// Exhaust and engine-bay conductances to the cabin, W/K.
+    pub(super) exhaust_ua_w_k: f64,
+    pub(super) engine_ua_w_k: f64,
+    /// Enthalpy of the condensate leaving at the coil temperature, J/kg.
+    pub(super) h_cond: f64,
 }
 
 /// The model: parameters, derived constants and state.
@@ -144,22 +131,26 @@ pub struct Model {
     pub cfg: Config,
     d: Derived,
     pub state: State,
-    /// The flows at the state the last step started from (what a consumer shows).
-    pub out: StepOut,
-    /// The flows the last step applied (what totals integrate), with its residuals.
-    pub applied: Applied,
+    /// The flows the last step applied (what totals integrate), W and kg/s.
+    pub applied: Flows,
+    /// The last step's conservation residuals: J, kg water, kg CO₂.
+    pub residuals: [f64; 3],
+    /// Stored energy after the last step, J.
+    stored_j: f64,
     /// This step's and (AB2) the last step's evaluations; `cur` is where the next goes.
     evals: [Eval; 2],
     cur: usize,
     have_prev: bool,
     prev_dt: f64,
+    /// Set by `show`: what consumers see instead of the last step's first evaluation.
+    shown: Option<StepOut>,
     /// Lag factors for the current dt: blower, blend, flap, body.
     lag_dt: f64,
     lag: [f64; 4],
     h_cache: HCache,
-    /// Surface irradiance for the last (sun, heading): on a straight road it changes once a
+    /// Sun on the surfaces for the last (sun, heading): on a straight road it changes once a
     /// simulated second.
-    irr_memo: Option<(SunKey, Irradiance)>,
+    solar_memo: Option<(SunKey, Solar)>,
 }
 
 fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
@@ -195,6 +186,13 @@ fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
             w_amb,
             p_pa,
         )),
+        area_m2: surf.map(|c| c.area_m2),
+        r_half: surf.map(|c| c.r_half),
+        inv_m_da: 1.0 / m_da_kg,
+        inv_c_mass: 1.0 / (cfg.cabin.interior_mass_kg * cfg.cabin.interior_cp_j_kgk),
+        exhaust_ua_w_k: cfg.engine.exhaust_area_m2 * cfg.engine.exhaust_u_w_m2k,
+        engine_ua_w_k: cfg.engine.engine_area_m2 * cfg.engine.engine_u_w_m2k,
+        h_cond: h_liquid_j_kg(cfg.hvac.t_evap_c),
         tc_ideal_s: control::pulldown_tc_s(
             cfg.control.pulldown_s,
             t0_cabin_c,
@@ -204,12 +202,15 @@ fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
 }
 
 fn stored_energy(d: &Derived, s: &State) -> f64 {
-    let mut e = d.m_da_kg * s.h_cabin_j_kg + d.c_mass_j_k * s.t_mass_c;
+    let mut e = d.m_da_kg * s.x[state::H_CABIN] + d.c_mass_j_k * s.x[T_MASS];
     for i in 0..N_SURF {
-        e += d.surf[i].c_j_k * s.t_surf_c[i];
+        e += d.surf[i].c_j_k * s.x[T_SURF + i];
     }
     e
 }
+
+/// How often the sun's position is recomputed, simulated s.
+const SUN_REFRESH_S: f64 = 10.0;
 
 fn lag_factor(dt: f64, tau: f64) -> f64 {
     if tau <= 0.0 {
@@ -228,20 +229,21 @@ impl Model {
         let w0 = psychro::w_from_rh(cfg.ambient.t_c, cfg.ambient.rh, p_pa);
         let m_da = psychro::dry_air_mass_kg(cfg.cabin.volume_m3, t0, w0, p_pa);
         let d = derive(&cfg, m_da, t0);
+        let mut x = [0.0; NX];
+        x[state::H_CABIN] = enthalpy_j_kg(t0, w0);
+        x[state::W_CABIN] = w0;
+        x[state::C_CO2] = d.c_amb;
+        x[T_MASS] = t0;
+        x[T_SURF..T_SURF + N_SURF].fill(t0);
+        x[T_COOLANT] = match cfg.vehicle.powertrain {
+            Powertrain::Ice => cfg.engine.t_coolant_init_c.unwrap_or(cfg.ambient.t_c),
+            Powertrain::Ev => cfg.ev.t_supply_c,
+        };
         let state = State {
-            h_cabin_j_kg: enthalpy_j_kg(t0, w0),
-            w_cabin: w0,
-            c_co2: d.c_amb,
-            t_mass_c: t0,
-            t_surf_c: [t0; N_SURF],
-            t_sol_k: [[0.0; 3]; N_SURF],
+            x,
             fan_kg_s: 0.0,
             recirc_frac: 0.0,
             blend: 0.0,
-            t_coolant_c: match cfg.vehicle.powertrain {
-                Powertrain::Ice => cfg.engine.t_coolant_init_c.unwrap_or(cfg.ambient.t_c),
-                Powertrain::Ev => cfg.ev.t_supply_c,
-            },
             gear: 0,
             pitch_deg: 0.0,
             roll_deg: 0.0,
@@ -253,16 +255,18 @@ impl Model {
             cfg,
             d,
             state,
-            out: StepOut::default(),
-            applied: Applied::default(),
+            applied: [0.0; flow::NF],
+            residuals: [0.0; 3],
+            stored_j: 0.0,
             evals: [Eval::default(), Eval::default()],
             cur: 0,
             have_prev: false,
             prev_dt: 0.0,
+            shown: None,
             lag_dt: f64::NAN,
             lag: [1.0; 4],
             h_cache: HCache::new(),
-            irr_memo: None,
+            solar_memo: None,
         };
         // Actuators start where the controls are (the engine was not just switched on).
         let c = m.commands(0.0);
@@ -274,7 +278,7 @@ impl Model {
             0.0
         };
         m.state.pi = Pi::default();
-        m.out.stored_energy_j = m.stored_energy_j();
+        m.stored_j = m.stored_energy_j();
         m
     }
 
@@ -284,12 +288,12 @@ impl Model {
         self.d = derive(&self.cfg, self.d.m_da_kg, t0);
         self.state.sun_t_s = f64::NEG_INFINITY;
         self.h_cache = HCache::new();
-        self.irr_memo = None;
+        self.solar_memo = None;
         self.have_prev = false;
     }
 
     pub fn t_cabin_c(&self) -> f64 {
-        t_from_h(self.state.h_cabin_j_kg, self.state.w_cabin)
+        self.state.t_cabin_c()
     }
     pub fn p_pa(&self) -> f64 {
         self.d.p_pa
@@ -301,16 +305,39 @@ impl Model {
         self.d.m_da_kg
     }
     pub fn co2_ppm(&self) -> f64 {
-        psychro::co2_ppm_from_ratio(self.state.c_co2)
+        psychro::co2_ppm_from_ratio(self.state.c_co2())
     }
     /// Heat capacity the ideal controller pulls down: cabin air plus interior mass, J/K.
     pub fn cabin_capacity_j_k(&self) -> f64 {
-        self.d.m_da_kg * cp_moist(self.state.w_cabin) + self.d.c_mass_j_k
+        self.d.m_da_kg * cp_moist(self.state.w_cabin()) + self.d.c_mass_j_k
     }
 
     /// Energy stored in cabin air, interior mass and body surfaces, J (0 °C, dry-air datum).
     pub fn stored_energy_j(&self) -> f64 {
         stored_energy(&self.d, &self.state)
+    }
+
+    /// What consumers see: the flows at the state the last step started from (assembled on
+    /// request; the step itself keeps only flat records).
+    pub fn out(&self) -> StepOut {
+        match self.shown {
+            Some(o) => o,
+            None => self.evals[self.cur ^ 1].step_out(self.stored_j),
+        }
+    }
+
+    /// Cabin temperature at the start of the last step, °C.
+    pub fn out_t_cabin_c(&self) -> f64 {
+        self.evals[self.cur ^ 1].shown.t_cabin_c
+    }
+
+    /// Show the flows at the current state without stepping (before the first step and
+    /// after the last): one evaluation on a copy.
+    pub fn show_current(&mut self, dt: f64, k: &Kinematics) {
+        let mut probe = self.clone();
+        probe.cur = 0;
+        probe.step(dt, k, k);
+        self.shown = Some(probe.evals[0].step_out(self.stored_j));
     }
 
     /// Loop commands for this step from the controller (manual settings, or auto PI).
@@ -331,11 +358,35 @@ impl Model {
         }
     }
 
+    /// Sun on the surfaces at the step's start (sun and heading), memoised.
+    fn solar(&mut self, t_s: f64, yaw_rad: f64) -> Solar {
+        // The sun moves 0.04° in 10 s (surface irradiance by well under 0.1 %): refresh
+        // it every 10 simulated seconds.
+        let s = &mut self.state;
+        if t_s - s.sun_t_s >= SUN_REFRESH_S || t_s < s.sun_t_s {
+            s.sun = self.d.sun_day.at_run_time(t_s);
+            s.sun_t_s = t_s;
+        }
+        let sun = s.sun;
+        let key = (sun.azimuth_rad, sun.altitude_rad, yaw_rad);
+        match self.solar_memo {
+            Some((k, sol)) if k == key => sol,
+            _ => {
+                let view = SunView::new(&sun, yaw_rad);
+                let irr = irradiance(&self.d, self.cfg.sun.ground_reflectance, &view);
+                let sol = Solar::new(&self.d, &irr);
+                self.solar_memo = Some((key, sol));
+                sol
+            }
+        }
+    }
+
     /// Advance the state by `dt` seconds from kinematics `k0` (start of the step) to `k1`
-    /// (its end): Heun's method (explicit trapezoid) on every flux. Both stages' fluxes are
-    /// conservative, so their average is too; controller, gear and actuator lags are
-    /// sampled once per step.
-    pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) -> &StepOut {
+    /// (its end). Every evaluation is conservative, so any weighted sum of them is too:
+    /// AB2 applies 1.5 × this step's fluxes − 0.5 × the last's, Heun averages the fluxes at
+    /// the start and at an Euler prediction of the end. Controller, gear, sun and actuator
+    /// lags are sampled once per step.
+    pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) {
         if dt != self.lag_dt {
             let h = &self.cfg.hvac;
             self.lag = [
@@ -346,34 +397,16 @@ impl Model {
             ];
             self.lag_dt = dt;
         }
+        self.shown = None;
         let cmd = self.commands(dt);
         let ideal = self.cfg.control.mode == ControlMode::Ideal;
-        let e_before = self.out.stored_energy_j;
-        // The sun moves 0.004° a second: refresh it once per simulated second.
-        let s = &mut self.state;
-        if k0.t_s - s.sun_t_s >= 1.0 || k0.t_s < s.sun_t_s {
-            s.sun = self.d.sun_day.at_run_time(k0.t_s);
-            s.sun_t_s = k0.t_s;
-        }
-        s.gear = self.cfg.vehicle.shift(s.gear, k0.speed_mps);
-        let (sun, gear) = (s.sun, s.gear);
-        // Sun on the surfaces, held over the step (at its start's heading).
-        let key = (sun.azimuth_rad, sun.altitude_rad, k0.yaw_rad);
-        let irr = match self.irr_memo {
-            Some((k, irr)) if k == key => irr,
-            _ => {
-                let v0 = SunView::new(&sun, k0.yaw_rad);
-                let irr = irradiance(&self.d, self.cfg.sun.ground_reflectance, &v0);
-                self.irr_memo = Some((key, irr));
-                irr
-            }
-        };
-        // The state the step starts from, as consumers see it.
-        let pre = Pre::of(&self.state);
+        let e_before = self.stored_j;
+        let sol = self.solar(k0.t_s, k0.yaw_rad);
+        self.state.gear = self.cfg.vehicle.shift(self.state.gear, k0.speed_mps);
+        let (w_before, c_before) = (self.state.w_cabin(), self.state.c_co2());
         let d = &self.d;
         let cfg = &self.cfg;
         let h0 = self.h_cache.get(cfg, d.pr3, k0.speed_mps);
-        let h1 = self.h_cache.get(cfg, d.pr3, k1.speed_mps);
         let cur = self.cur;
         eval(
             cfg,
@@ -382,60 +415,47 @@ impl Model {
             k0,
             &cmd,
             ideal,
-            &irr,
-            gear,
+            &sol,
             h0,
             &mut self.evals[cur],
         );
-        // The fluxes applied this step: a weighted sum of conservative evaluations, so the
-        // residuals stay at round-off whatever the weights.
-        let (bound, throughput) = match cfg.sim.integrator {
+        // Weights of this evaluation and of the other slot (the last step's, or Heun's
+        // second stage).
+        let (a, b) = match cfg.sim.integrator {
             Integrator::Heun => {
-                let e1 = &self.evals[cur];
+                let h1 = self.h_cache.get(cfg, d.pr3, k1.speed_mps);
+                let (x, y) = self.evals.split_at_mut(1);
+                let (e1, e2) = if cur == 0 {
+                    (&x[0], &mut y[0])
+                } else {
+                    (&y[0], &mut x[0])
+                };
                 let mut pred = self.state.clone();
-                e1.rates.apply(&mut pred, dt);
-                let mut e2 = Eval::default();
-                eval(cfg, d, &pred, k1, &cmd, ideal, &irr, gear, h1, &mut e2);
-                e1.rates.apply(&mut self.state, 0.5 * dt);
-                e2.rates.apply(&mut self.state, 0.5 * dt);
-                self.applied.set(&e1.out, 0.5);
-                self.applied.add(&e2.out, 0.5);
+                for (p, r) in pred.x.iter_mut().zip(&e1.rates) {
+                    *p += r * dt;
+                }
+                eval(cfg, d, &pred, k1, &cmd, ideal, &sol, h1, e2);
                 self.have_prev = false;
-                (
-                    std::array::from_fn(|i| 0.5 * (e1.boundary[i] + e2.boundary[i]) * dt),
-                    0.5 * (e1.throughput_w + e2.throughput_w) * dt,
-                )
+                (0.5, 0.5)
             }
             Integrator::Ab2 => {
                 // Adams–Bashforth 2 on the last step's fluxes; Euler on the first step, after
                 // a setting changed, and when dt changed.
-                let (e1, e0) = if cur == 0 {
-                    let (x, y) = self.evals.split_at_mut(1);
-                    (&x[0], &y[0])
-                } else {
-                    let (x, y) = self.evals.split_at_mut(1);
-                    (&y[0], &x[0])
-                };
                 let use_prev = self.have_prev && self.prev_dt == dt;
                 self.have_prev = true;
                 self.prev_dt = dt;
-                self.cur ^= 1;
-                if use_prev {
-                    e1.rates.apply(&mut self.state, 1.5 * dt);
-                    e0.rates.apply(&mut self.state, -0.5 * dt);
-                    self.applied.set(&e1.out, 1.5);
-                    self.applied.add(&e0.out, -0.5);
-                    (
-                        std::array::from_fn(|i| (1.5 * e1.boundary[i] - 0.5 * e0.boundary[i]) * dt),
-                        (1.5 * e1.throughput_w - 0.5 * e0.throughput_w).abs() * dt,
-                    )
-                } else {
-                    e1.rates.apply(&mut self.state, dt);
-                    self.applied.set(&e1.out, 1.0);
-                    (e1.boundary.map(|x| x * dt), e1.throughput_w * dt)
-                }
+                if use_prev { (1.5, -0.5) } else { (1.0, 0.0) }
             }
         };
+        let (e1, e0) = (&self.evals[cur], &self.evals[cur ^ 1]);
+        let (ad, bd) = (a * dt, b * dt);
+        for ((xi, r1), r0) in self.state.x.iter_mut().zip(&e1.rates).zip(&e0.rates) {
+            *xi += ad * r1 + bd * r0;
+        }
+        for ((f, f1), f0) in self.applied.iter_mut().zip(&e1.flows).zip(&e0.flows) {
+            *f = a * f1 + b * f0;
+        }
+        self.cur ^= 1;
         let s = &mut self.state;
 
         // Actuators and body attitude follow their targets.
@@ -455,68 +475,12 @@ impl Model {
         // Conservation: what the stores gained against the boundary flows, summed
         // independently of the updates.
         let stored = stored_energy(d, s);
-        let m_da = d.m_da_kg;
-        let wheels = cfg.vehicle.wheel_loads_n(k0.accel_mps2, k0.a_lat_mps2);
-        let o = &mut self.evals[cur].out;
-        pre.write(o, gear);
-        o.wheel_loads_n = wheels;
-        o.stored_energy_j = stored;
-        self.out.clone_from(o);
-        let a = &mut self.applied;
-        a.t_cabin_c = pre.t_cabin_c;
-        a.residual_energy_j = (stored - e_before) - bound[0];
-        a.residual_water_kg = m_da * (s.w_cabin - pre.w_cabin) - bound[1];
-        a.residual_co2_kg = m_da * (s.c_co2 - pre.c_co2) - bound[2];
-        a.throughput_energy_j = throughput;
-        &self.out
-    }
-}
-
-/// What consumers see of the state a step starts from.
-#[derive(Debug, Clone, Copy)]
-struct Pre {
-    t_cabin_c: f64,
-    w_cabin: f64,
-    c_co2: f64,
-    t_mass_c: f64,
-    t_surf_c: [f64; N_SURF],
-    t_coolant_c: f64,
-    pitch_deg: f64,
-    roll_deg: f64,
-    fan_kg_s: f64,
-    recirc_frac: f64,
-    blend: f64,
-}
-
-impl Pre {
-    fn of(s: &State) -> Pre {
-        Pre {
-            t_cabin_c: t_from_h(s.h_cabin_j_kg, s.w_cabin),
-            w_cabin: s.w_cabin,
-            c_co2: s.c_co2,
-            t_mass_c: s.t_mass_c,
-            t_surf_c: s.t_surf_c,
-            t_coolant_c: s.t_coolant_c,
-            pitch_deg: s.pitch_deg,
-            roll_deg: s.roll_deg,
-            fan_kg_s: s.fan_kg_s,
-            recirc_frac: s.recirc_frac,
-            blend: s.blend,
-        }
-    }
-
-    fn write(&self, o: &mut StepOut, gear: usize) {
-        o.t_cabin_c = self.t_cabin_c;
-        o.w_cabin = self.w_cabin;
-        o.c_co2 = self.c_co2;
-        o.t_mass_c = self.t_mass_c;
-        o.t_surf_c = self.t_surf_c;
-        o.t_coolant_c = self.t_coolant_c;
-        o.gear = gear;
-        o.pitch_deg = self.pitch_deg;
-        o.roll_deg = self.roll_deg;
-        o.fan_kg_s = self.fan_kg_s;
-        o.recirc_frac = self.recirc_frac;
-        o.blend = self.blend;
+        let f = &self.applied;
+        self.residuals = [
+            (stored - e_before) - f[flow::BOUND_ENERGY] * dt,
+            d.m_da_kg * (s.w_cabin() - w_before) - f[flow::BOUND_WATER] * dt,
+            d.m_da_kg * (s.c_co2() - c_before) - f[flow::BOUND_CO2] * dt,
+        ];
+        self.stored_j = stored;
     }
 }

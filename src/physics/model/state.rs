@@ -1,0 +1,67 @@
+//! The model's state: the continuous part as one vector (integrated as a whole), the
+//! discrete and lagged parts by name.
+
+use crate::physics::control::Pi;
+use crate::physics::psychro::t_from_h;
+use crate::physics::sun::SunState;
+use crate::physics::surface::N_SURF;
+
+/// Cabin air enthalpy, J per kg dry air.
+pub const H_CABIN: usize = 0;
+/// Cabin humidity ratio, kg/kg.
+pub const W_CABIN: usize = 1;
+/// Cabin CO₂ mass ratio, kg/kg.
+pub const C_CO2: usize = 2;
+/// Interior mass temperature, °C.
+pub const T_MASS: usize = 3;
+/// Body surface temperatures, °C (`N_SURF` of them).
+pub const T_SURF: usize = 4;
+/// The parts of each surface temperature driven by direct, diffuse and reflected sun, K:
+/// component-major (`T_SOL + c * N_SURF + i`).
+pub const T_SOL: usize = T_SURF + N_SURF;
+/// Engine coolant temperature, °C.
+pub const T_COOLANT: usize = T_SOL + 3 * N_SURF;
+/// Length of the continuous state.
+pub const NX: usize = T_COOLANT + 1;
+
+/// The model's state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// The continuous state, indexed by the constants of this module.
+    pub x: [f64; NX],
+    /// Actuator positions after their lags.
+    pub fan_kg_s: f64,
+    pub recirc_frac: f64,
+    pub blend: f64,
+    pub gear: usize,
+    pub pitch_deg: f64,
+    pub roll_deg: f64,
+    pub pi: Pi,
+    /// The sun, refreshed every `SUN_REFRESH_S` simulated seconds.
+    pub(super) sun: SunState,
+    pub(super) sun_t_s: f64,
+}
+
+impl State {
+    pub fn h_cabin_j_kg(&self) -> f64 {
+        self.x[H_CABIN]
+    }
+    pub fn w_cabin(&self) -> f64 {
+        self.x[W_CABIN]
+    }
+    pub fn c_co2(&self) -> f64 {
+        self.x[C_CO2]
+    }
+    pub fn t_mass_c(&self) -> f64 {
+        self.x[T_MASS]
+    }
+    pub fn t_coolant_c(&self) -> f64 {
+        self.x[T_COOLANT]
+    }
+    pub fn t_surf_c(&self) -> [f64; N_SURF] {
+        std::array::from_fn(|i| self.x[T_SURF + i])
+    }
+    pub fn t_cabin_c(&self) -> f64 {
+        t_from_h(self.x[H_CABIN], self.x[W_CABIN])
+    }
+}
