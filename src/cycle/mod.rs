@@ -115,7 +115,12 @@ impl Cycle {
     pub fn sample(&self, t_s: f64, hint: usize) -> CycleSample {
         if self.laps > 1 {
             let pass = self.pass_s();
-            let k = ((t_s / pass).floor().max(0.0) as usize).min(self.laps - 1);
+            // Truncation is the floor here (t ≥ 0), without a libm call.
+            let k = if t_s < pass {
+                0
+            } else {
+                ((t_s / pass) as usize).min(self.laps - 1)
+            };
             let mut s = self.sample_pass(t_s - k as f64 * pass, hint);
             s.distance_m += k as f64 * self.distance_m[self.distance_m.len() - 1];
             return s;

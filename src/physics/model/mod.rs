@@ -359,7 +359,7 @@ impl Model {
     }
 
     /// Sun on the surfaces at the step's start (sun and heading), memoised.
-    fn solar(&mut self, t_s: f64, yaw_rad: f64) -> Solar {
+    fn refresh_solar(&mut self, t_s: f64, yaw_rad: f64) {
         // The sun moves 0.04° in 10 s (surface irradiance by well under 0.1 %): refresh
         // it every 10 simulated seconds.
         let s = &mut self.state;
@@ -369,15 +369,10 @@ impl Model {
         }
         let sun = s.sun;
         let key = (sun.azimuth_rad, sun.altitude_rad, yaw_rad);
-        match self.solar_memo {
-            Some((k, sol)) if k == key => sol,
-            _ => {
-                let view = SunView::new(&sun, yaw_rad);
-                let irr = irradiance(&self.d, self.cfg.sun.ground_reflectance, &view);
-                let sol = Solar::new(&self.d, &irr);
-                self.solar_memo = Some((key, sol));
-                sol
-            }
+        if !matches!(&self.solar_memo, Some((k, _)) if *k == key) {
+            let view = SunView::new(&sun, yaw_rad);
+            let irr = irradiance(&self.d, self.cfg.sun.ground_reflectance, &view);
+            self.solar_memo = Some((key, Solar::new(&self.d, &irr)));
         }
     }
 
@@ -401,11 +396,15 @@ impl Model {
         let cmd = self.commands(dt);
         let ideal = self.cfg.control.mode == ControlMode::Ideal;
         let e_before = self.stored_j;
-        let sol = self.solar(k0.t_s, k0.yaw_rad);
+        self.refresh_solar(k0.t_s, k0.yaw_rad);
         self.state.gear = self.cfg.vehicle.shift(self.state.gear, k0.speed_mps);
         let (w_before, c_before) = (self.state.w_cabin(), self.state.c_co2());
         let d = &self.d;
         let cfg = &self.cfg;
+        // Borrowed, not copied: the memo is only refreshed above.
+        let Some((_, sol)) = &self.solar_memo else {
+            unreachable!("refresh_solar fills the memo")
+        };
         let h0 = self.h_cache.get(cfg, d.pr3, k0.speed_mps);
         let cur = self.cur;
         eval(
@@ -415,7 +414,7 @@ impl Model {
             k0,
             &cmd,
             ideal,
-            &sol,
+            sol,
             h0,
             &mut self.evals[cur],
         );
@@ -434,7 +433,7 @@ impl Model {
                 for (p, r) in pred.x.iter_mut().zip(&e1.rates) {
                     *p += r * dt;
                 }
-                eval(cfg, d, &pred, k1, &cmd, ideal, &sol, h1, e2);
+                eval(cfg, d, &pred, k1, &cmd, ideal, sol, h1, e2);
                 self.have_prev = false;
                 (0.5, 0.5)
             }
