@@ -98,6 +98,7 @@ pub struct Config {
     pub engine: EngineParams,
     pub ev: EvParams,
     pub route: RouteParams,
+    pub rerun: crate::mirror::RerunParams,
     pub tui: TuiParams,
     /// Named climates for `cabin sweep --climate NAME`: each a table of overrides
     /// (`ambient.*`, `sun.*`, any key) applied on top of the rest of the config.
@@ -184,6 +185,7 @@ impl Default for Config {
             engine: Default::default(),
             ev: Default::default(),
             route: Default::default(),
+            rerun: Default::default(),
             tui: Default::default(),
             climates: default_climates(),
         }
@@ -216,6 +218,7 @@ impl Config {
         self.vehicle.validate()?;
         self.engine.validate()?;
         self.ev.validate()?;
+        self.rerun.validate()?;
         check_range("route.heading_deg", self.route.heading_deg, -360.0, 360.0)
     }
 

@@ -152,6 +152,25 @@ impl Engine {
         (k, s, pose)
     }
 
+    /// Cycle sample and pose at any instant (pure kinematics: no model state), for consumers
+    /// that show motion finer than the step; `hint` holds their own search positions.
+    pub fn kinematics_at(&self, t_s: f64, hint: &mut (usize, usize)) -> (CycleSample, Pose) {
+        let s = self.cycle.sample(t_s.clamp(0.0, self.end_s), hint.0);
+        hint.0 = s.index;
+        let pose = self.route.pose(&self.cycle, &s, &mut hint.1);
+        (s, pose)
+    }
+
+    /// The instant `signals()` shows, s (cheaper than building them).
+    pub fn shown_time_s(&self) -> f64 {
+        self.last_t_s
+    }
+
+    /// The road under the run, as a world-plane polyline, m.
+    pub fn road_polyline(&self) -> Vec<[f64; 2]> {
+        self.route.polyline(&self.cycle)
+    }
+
     /// Kinematics at the start of a step at `t_s` (the last step's end, unless a step was
     /// shortened or this is the first).
     fn kinematics(&mut self, t_s: f64) -> Kinematics {

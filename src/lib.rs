@@ -1,11 +1,12 @@
 //! cabin: a vehicle cabin heat-balance and moist-air HVAC workbench.
 //!
 //! Data flows one way: cycle + config → [`engine::Engine`] → [`engine::Signals`] → consumers
-//! (CSV, summary, and later the TUI and Rerun). The model in [`physics`] is pure.
+//! (CSV, summary, the TUI, the Rerun [`mirror`]). The model in [`physics`] is pure.
 
 pub mod config;
 pub mod cycle;
 pub mod engine;
+pub mod mirror;
 pub mod output;
 pub mod physics;
 pub mod play;

@@ -49,6 +49,9 @@ enum Cmd {
         /// CSV rows per simulated second.
         #[arg(long, default_value_t = 1.0)]
         rate: f64,
+        /// Mirror to Rerun: save[=FILE.rrd], serve[=ADDR], connect[=URL], spawn or off.
+        #[arg(long, value_name = "MODE")]
+        rerun: Option<String>,
     },
     /// Run a drive cycle headless: CSV trace, JSON summary, table on stdout.
     Play {
@@ -78,6 +81,9 @@ enum Cmd {
         /// No progress bar and no table.
         #[arg(long, short)]
         quiet: bool,
+        /// Mirror to Rerun: save[=FILE.rrd], serve[=ADDR], connect[=URL], spawn or off.
+        #[arg(long, value_name = "MODE")]
+        rerun: Option<String>,
     },
     /// Run variants of one cycle side by side and show what differs (table, traces, figures).
     Compare {
@@ -166,6 +172,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             record,
             out,
             rate,
+            rerun,
         }) => {
             let opts = TuiOptions {
                 cycle,
@@ -175,6 +182,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 out,
                 rate_hz: rate,
                 cycles_dir,
+                rerun,
             };
             cabin::tui::run(&opts)?;
             Ok(ExitCode::SUCCESS)
@@ -302,6 +310,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             repeat,
             pace,
             quiet,
+            rerun,
         }) => {
             let stop = Arc::new(AtomicBool::new(false));
             let flag = stop.clone();
@@ -319,6 +328,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 pace,
                 progress: !quiet,
                 cycles_dir,
+                rerun,
             };
             let r = play::run(&opts, &stop)?;
             if !quiet {

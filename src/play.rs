@@ -4,6 +4,7 @@
 use crate::config::{Config, ConfigBuilder};
 use crate::cycle::{self, Cycle};
 use crate::engine::{Engine, Summary};
+use crate::mirror::Mirror;
 use crate::output::csv::{CsvWriter, RowClock};
 use crate::script::Script;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -26,6 +27,8 @@ pub struct PlayOptions {
     pub pace: Option<f64>,
     pub progress: bool,
     pub cycles_dir: PathBuf,
+    /// `--rerun MODE`: overrides `rerun.mode`.
+    pub rerun: Option<String>,
 }
 
 impl Default for PlayOptions {
@@ -42,6 +45,7 @@ impl Default for PlayOptions {
             pace: None,
             progress: false,
             cycles_dir: PathBuf::from("cycles"),
+            rerun: None,
         }
     }
 }
@@ -101,7 +105,17 @@ pub fn run_observed(
         }
         None => Script::default(),
     };
+    let mut rerun = cfg.rerun.clone();
+    if let Some(m) = &opts.rerun {
+        rerun.mode = m.clone();
+        rerun.validate()?;
+    }
     let mut engine = Engine::new(cfg, cycle)?;
+    let mut mirror = Mirror::open(&rerun, &engine)?;
+    if let Some(m) = mirror.as_mut() {
+        m.event(0.0, format!("cycle {} start", engine.cycle.name));
+        m.after_step(&engine);
+    }
     let mut csv = match &opts.out {
         Some(p) => {
             let f = std::fs::File::create(p).map_err(|e| format!("{}: {e}", p.display()))?;
@@ -147,9 +161,19 @@ pub fn run_observed(
             engine
                 .apply(&ev.setting)
                 .map_err(|m| format!("{script_name}: line {}: {m}", ev.line))?;
+            if let Some(m) = mirror.as_mut() {
+                let (k, v) = (ev.setting.key(), ev.setting.value_toml());
+                m.event(
+                    ev.time_s,
+                    format!("{k} = {v} ({script_name} line {})", ev.line),
+                );
+            }
             next_event += 1;
         }
         engine.advance();
+        if let Some(m) = mirror.as_mut() {
+            m.after_step(&engine);
+        }
         // Signals are assembled only for a consumer that takes them.
         if rows.take(t) && (csv.is_some() || observe.is_some()) {
             let s = engine.signals();
@@ -161,6 +185,11 @@ pub fn run_observed(
             }
         }
         if engine.steps() & 0x3F == 0 {
+            if let Some(m) = mirror.as_mut() {
+                for w in m.warnings() {
+                    eprintln!("warning: {w}");
+                }
+            }
             if stop.load(Ordering::Relaxed) {
                 interrupted = true;
                 break;
@@ -196,6 +225,29 @@ pub fn run_observed(
     }
     if progress {
         eprint!("\r\x1b[2K");
+    }
+    if let Some(mut m) = mirror {
+        let t = engine.time_s();
+        m.after_step(&engine);
+        m.event(
+            t,
+            if interrupted {
+                format!("cycle {} interrupted", engine.cycle.name)
+            } else {
+                format!("cycle {} end", engine.cycle.name)
+            },
+        );
+        // A served recording lives as long as the process: at a terminal, keep it up for a
+        // viewer until Ctrl-C (scripts and pipes are not kept waiting).
+        if m.serving() && !interrupted && std::io::stderr().is_terminal() {
+            eprintln!("Rerun: {}; the run is done, Ctrl-C ends serving", m.target);
+            while !stop.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(100));
+            }
+        }
+        for w in m.finish() {
+            eprintln!("warning: {w}");
+        }
     }
     let wall = start.elapsed().as_secs_f64();
     let rows = csv.as_ref().map(|w| w.rows).unwrap_or(0);

@@ -128,6 +128,44 @@ impl Route {
     }
 }
 
+impl Route {
+    /// The road as a polyline in the world plane, m: what a viewer draws under the car. A
+    /// straight road runs from the start to the cycle's last distance; a track is one lap at
+    /// 2 m spacing; x/y geometry is decimated to at most 10,000 points.
+    pub fn polyline(&self, cycle: &Cycle) -> Vec<[f64; 2]> {
+        match self {
+            Route::Straight { sin_cos, .. } => {
+                let d = cycle.total_distance_m().max(1.0);
+                vec![[0.0, 0.0], [d * sin_cos.1, d * sin_cos.0]]
+            }
+            Route::Track(t) => {
+                let n = ((t.length_m / 2.0).ceil() as usize).max(8);
+                let mut hint = 0;
+                (0..=n)
+                    .map(|k| {
+                        // The last point lands exactly on the start (a closed loop).
+                        let s = (k as f64 * t.length_m / n as f64).min(t.length_m * (1.0 - 1e-12));
+                        let (p, h) = t.at(if k == n { 0.0 } else { s }, hint);
+                        hint = if k == n { 0 } else { h };
+                        [p.x_m, p.y_m]
+                    })
+                    .collect()
+            }
+            Route::Xy { x, y, .. } => {
+                let step = x.len().div_ceil(10_000).max(1);
+                let mut pts: Vec<[f64; 2]> =
+                    (0..x.len()).step_by(step).map(|i| [x[i], y[i]]).collect();
+                if let (Some(&lx), Some(&ly)) = (x.last(), y.last())
+                    && pts.last() != Some(&[lx, ly])
+                {
+                    pts.push([lx, ly]);
+                }
+                pts
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

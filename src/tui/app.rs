@@ -7,6 +7,7 @@ use super::pacer::{Pacer, Plan};
 use crate::config::Config;
 use crate::cycle::{self, Cycle};
 use crate::engine::{Engine, Signals, Summary};
+use crate::mirror::{Mirror, RerunParams};
 use crate::output::csv::{CsvWriter, RowClock};
 use crate::physics::control::ControlMode;
 use crate::physics::convection::ConvectionModel;
@@ -86,6 +87,10 @@ pub struct App {
     pub measured_factor: f64,
     meter: (f64, Duration),
     started: Instant,
+    /// The Rerun mirror, when asked for (`--rerun`), and how to reopen it on a restart.
+    pub mirror: Option<Mirror>,
+    mirror_params: Option<RerunParams>,
+    mirror_opened: usize,
 }
 
 impl App {
@@ -117,9 +122,50 @@ impl App {
             measured_factor: 0.0,
             meter: (0.0, Duration::ZERO),
             started: Instant::now(),
+            mirror: None,
+            mirror_params: None,
+            mirror_opened: 0,
         };
         app.sample();
         Ok(app)
+    }
+
+    /// Mirror the session to Rerun (`--rerun`); reopened as a new recording on a restart.
+    pub fn mirror_to(&mut self, params: RerunParams) -> Result<(), String> {
+        self.mirror_params = Some(params);
+        self.open_mirror()
+    }
+
+    fn open_mirror(&mut self) -> Result<(), String> {
+        let Some(mut p) = self.mirror_params.clone() else {
+            return Ok(());
+        };
+        if let Some(old) = self.mirror.take() {
+            self.note_mirror(old.finish());
+        }
+        self.mirror_opened += 1;
+        if self.mirror_opened > 1 {
+            // A restart is a new recording; a file gets a numbered sibling, not overwritten.
+            if let Ok(crate::mirror::Mode::Save(path)) = p.mode.parse::<crate::mirror::Mode>() {
+                let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+                let name = format!("{}-{}.rrd", stem.unwrap_or_default(), self.mirror_opened);
+                p.mode = format!("save={}", path.with_file_name(name).display());
+            }
+        }
+        self.mirror = Mirror::open(&p, &self.engine)?;
+        if let Some(m) = self.mirror.as_mut() {
+            m.event(0.0, format!("cycle {} start", self.cycle_name));
+            m.after_step(&self.engine);
+            self.status = format!("Rerun: {}", m.target);
+        }
+        Ok(())
+    }
+
+    fn note_mirror(&mut self, warnings: Vec<String>) {
+        if let Some(w) = warnings.into_iter().last() {
+            self.status = w;
+            self.dirty = true;
+        }
     }
 
     /// Stream the trace to a CSV as the session runs (`--out`), at `rate_hz` rows per
@@ -189,6 +235,11 @@ impl App {
         }
         let t = self.engine.steps() as f64 * self.engine.dt_s();
         self.engine.advance();
+        if let Some(m) = self.mirror.as_mut() {
+            m.after_step(&self.engine);
+            let w = m.warnings();
+            self.note_mirror(w);
+        }
         if let Some(w) = self.csv.as_mut()
             && self.rows.take(t)
             && let Err(e) = w.write(&self.engine.signals())
@@ -242,6 +293,13 @@ impl App {
             }
             self.summary = Some(self.engine.summary(self.started.elapsed().as_secs_f64()));
             self.status = "end of cycle: R restarts, L picks another, q quits".into();
+            if let Some(m) = self.mirror.as_mut() {
+                m.after_step(&self.engine);
+                m.event(
+                    self.engine.time_s(),
+                    format!("cycle {} end", self.cycle_name),
+                );
+            }
             self.dirty = true;
         }
     }
@@ -259,6 +317,9 @@ impl App {
                     });
                 }
                 self.status = format!("{:.1} s: {} = {}", t, s.key(), s.value_toml());
+                if let Some(m) = self.mirror.as_mut() {
+                    m.event(t, format!("{} = {} (workbench)", s.key(), s.value_toml()));
+                }
             }
             Err(e) => self.status = e,
         }
@@ -416,6 +477,12 @@ impl App {
         if self.recording || !self.recorded.is_empty() {
             self.save_recording()?;
         }
+        if let Some(m) = self.mirror.take() {
+            // The terminal is back by now: warnings go to stderr.
+            for w in m.finish() {
+                eprintln!("warning: {w}");
+            }
+        }
         Ok(())
     }
 
@@ -445,6 +512,9 @@ impl App {
                 self.csv = None;
                 self.sample();
                 self.status = format!("restarted {}", self.cycle_name);
+                if let Err(e) = self.open_mirror() {
+                    self.status = e;
+                }
             }
             Err(e) => self.status = e,
         }

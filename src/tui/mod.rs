@@ -30,6 +30,8 @@ pub struct TuiOptions {
     pub out: Option<PathBuf>,
     pub rate_hz: f64,
     pub cycles_dir: PathBuf,
+    /// `--rerun MODE`: overrides `rerun.mode`.
+    pub rerun: Option<String>,
 }
 
 /// Run the workbench until the user quits (or a signal says so). The terminal is restored on
@@ -59,6 +61,12 @@ pub fn run(opts: &TuiOptions) -> Result<(), String> {
     if let Some(p) = &opts.record {
         app.record_to(p);
     }
+    let mut mirror = app.engine.model.cfg.rerun.clone();
+    if let Some(m) = &opts.rerun {
+        mirror.mode = m.clone();
+    }
+    mirror.validate()?;
+    app.mirror_to(mirror)?;
     // SIGTERM and SIGHUP (an SSH drop) end the session like `q` does; in raw mode Ctrl-C
     // arrives as a key.
     let stop = Arc::new(AtomicBool::new(false));

@@ -1,0 +1,125 @@
+//! Where a recording goes: `--rerun MODE` and `rerun.mode`.
+
+use std::net::{IpAddr, Ipv4Addr, SocketAddr};
+use std::path::PathBuf;
+use std::str::FromStr;
+
+/// The SDK's port, bound to loopback here (the SDK's own default binds every interface).
+pub const DEFAULT_PORT: u16 = 9876;
+pub const DEFAULT_FILE: &str = "cabin.rrd";
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Mode {
+    Off,
+    /// Write a recording file.
+    Save(PathBuf),
+    /// Host a gRPC server a viewer connects to.
+    Serve(SocketAddr),
+    /// Stream to a running viewer at a `rerun+http://…/proxy` URL.
+    Connect(String),
+    /// Start a viewer from PATH and stream to it.
+    Spawn,
+}
+
+impl Mode {
+    /// For status lines: where the recording goes.
+    pub fn describe(&self) -> String {
+        match self {
+            Mode::Off => "off".into(),
+            Mode::Save(p) => format!("file {}", p.display()),
+            Mode::Serve(a) => format!("serving at rerun+http://{a}/proxy"),
+            Mode::Connect(u) => format!("viewer at {u}"),
+            Mode::Spawn => format!("spawned viewer on port {DEFAULT_PORT}"),
+        }
+    }
+}
+
+fn loopback(port: u16) -> SocketAddr {
+    SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), port)
+}
+
+impl FromStr for Mode {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Mode, String> {
+        let s = s.trim();
+        let (kind, arg) = match s.split_once('=') {
+            Some((k, a)) => (k.trim(), Some(a.trim())),
+            None => (s, None),
+        };
+        let need = |what: &str| format!("`{kind}=` needs {what}");
+        match (kind, arg) {
+            ("" | "off", None) => Ok(Mode::Off),
+            ("save", None) => Ok(Mode::Save(DEFAULT_FILE.into())),
+            ("save", Some(a)) if !a.is_empty() => Ok(Mode::Save(a.into())),
+            ("save", Some(_)) => Err(need("a file name")),
+            ("serve", None) => Ok(Mode::Serve(loopback(DEFAULT_PORT))),
+            ("serve", Some(a)) => {
+                // A bare port stays on loopback; an address binds where it says.
+                if let Ok(port) = a.parse::<u16>() {
+                    return Ok(Mode::Serve(loopback(port)));
+                }
+                a.parse::<SocketAddr>().map(Mode::Serve).map_err(|_| {
+                    format!("`serve={a}`: give a port (9876) or an address (127.0.0.1:9876)")
+                })
+            }
+            ("connect", None) => Ok(Mode::Connect(format!(
+                "rerun+http://127.0.0.1:{DEFAULT_PORT}/proxy"
+            ))),
+            ("connect", Some(a)) => {
+                if a.starts_with("rerun+http://")
+                    || a.starts_with("rerun+https://")
+                    || a.starts_with("rerun://")
+                {
+                    Ok(Mode::Connect(a.into()))
+                } else if let Ok(addr) = a.parse::<SocketAddr>() {
+                    Ok(Mode::Connect(format!("rerun+http://{addr}/proxy")))
+                } else {
+                    Err(format!(
+                        "`connect={a}`: give a viewer URL (rerun+http://127.0.0.1:9876/proxy) \
+                         or an address (127.0.0.1:9876)"
+                    ))
+                }
+            }
+            ("spawn", None) => Ok(Mode::Spawn),
+            _ => Err("expected off, save[=FILE.rrd], serve[=ADDR], connect[=URL] or spawn".into()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_parse_with_loopback_defaults() {
+        assert_eq!("off".parse::<Mode>(), Ok(Mode::Off));
+        assert_eq!("".parse::<Mode>(), Ok(Mode::Off));
+        assert_eq!("save".parse::<Mode>(), Ok(Mode::Save("cabin.rrd".into())));
+        assert_eq!(
+            "save=a/b.rrd".parse::<Mode>(),
+            Ok(Mode::Save("a/b.rrd".into()))
+        );
+        assert_eq!("serve".parse::<Mode>(), Ok(Mode::Serve(loopback(9876))));
+        assert_eq!(
+            "serve=9000".parse::<Mode>(),
+            Ok(Mode::Serve(loopback(9000)))
+        );
+        assert_eq!(
+            "serve=0.0.0.0:9876".parse::<Mode>(),
+            Ok(Mode::Serve("0.0.0.0:9876".parse().unwrap()))
+        );
+        assert_eq!(
+            "connect".parse::<Mode>(),
+            Ok(Mode::Connect("rerun+http://127.0.0.1:9876/proxy".into()))
+        );
+        assert_eq!(
+            "connect=10.0.0.2:9876".parse::<Mode>(),
+            Ok(Mode::Connect("rerun+http://10.0.0.2:9876/proxy".into()))
+        );
+        assert_eq!("spawn".parse::<Mode>(), Ok(Mode::Spawn));
+        for bad in ["save=", "serve=abc", "connect=nowhere", "spawn=1", "file"] {
+            assert!(bad.parse::<Mode>().is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,346 @@
+//! The logging thread: the only code that talks to the Rerun SDK.
+
+use super::mode::Mode;
+use super::scene::{self, SceneInfo};
+use super::{Msg, RerunParams, layout};
+use crate::engine::Engine;
+use rerun::RecordingStream;
+use rerun::log::LogMsg;
+use rerun::sink::{GrpcSink, LogSink, SinkFlushError};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError, sync_channel};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// Frames the simulation may run ahead of the logger.
+const QUEUE: usize = 4096;
+/// How long a network viewer may take to answer before the mirror gives up on it.
+const CONNECT_GRACE: Duration = Duration::from_secs(3);
+/// How long `finish` waits for the logger to drain and close.
+const FINISH_WAIT: Duration = Duration::from_secs(5);
+
+/// A gRPC client sink whose connection state stays readable after the stream owns it.
+struct Watched(Arc<GrpcSink>);
+
+impl LogSink for Watched {
+    fn send(&self, msg: LogMsg) {
+        self.0.send(msg);
+    }
+    fn flush_blocking(&self, timeout: Duration) -> Result<(), SinkFlushError> {
+        self.0.flush_blocking(timeout)
+    }
+    fn default_batcher_config(&self) -> rerun::log::ChunkBatcherConfig {
+        self.0.default_batcher_config()
+    }
+}
+
+enum Ctl {
+    Msg(Msg),
+    Finish,
+}
+
+/// The simulation's end of the logging thread.
+pub(super) struct Link {
+    tx: SyncSender<Ctl>,
+    /// Network viewers drop frames rather than slow the simulation; a file waits for the disk.
+    lossy: bool,
+    dropped: u64,
+    warned_drop: bool,
+    warn_rx: Receiver<String>,
+    done_rx: Receiver<()>,
+    thread: Option<JoinHandle<()>>,
+}
+
+/// A mode's stream (none when the viewer cannot be reached), its gRPC client when it has
+/// one, and warnings.
+type Opened = (Option<RecordingStream>, Option<Arc<GrpcSink>>, Vec<String>);
+
+/// Open the recording stream for a mode. A file that cannot be written is an error; a viewer
+/// that cannot be reached is a warning (the stream is then `None`).
+fn open(mode: &Mode) -> Result<Opened, String> {
+    let builder = || rerun::RecordingStreamBuilder::new("cabin");
+    let grpc = |url: &str| -> Result<(RecordingStream, Arc<GrpcSink>), String> {
+        let uri: rerun::external::re_uri::ProxyUri =
+            url.parse().map_err(|e| format!("{url}: {e}"))?;
+        let sink = Arc::new(GrpcSink::new(uri));
+        // Built with its sink (not swapped in later: a swap flushes, and would wait for a
+        // viewer that may not be there).
+        let sinks: Vec<Box<dyn LogSink>> = vec![Box::new(Watched(sink.clone()))];
+        let rec = builder().set_sinks(sinks).map_err(|e| e.to_string())?;
+        Ok((rec, sink))
+    };
+    match mode {
+        Mode::Off => Ok((None, None, Vec::new())),
+        Mode::Save(path) => {
+            let rec = builder()
+                .save(path)
+                .map_err(|e| format!("--rerun save={}: {e}", path.display()))?;
+            Ok((Some(rec), None, Vec::new()))
+        }
+        Mode::Serve(addr) => {
+            // Bind first so a taken port is reported here, not lost in the server's thread.
+            if let Err(e) = std::net::TcpListener::bind(addr) {
+                return Ok((
+                    None,
+                    None,
+                    vec![format!("Rerun: cannot serve on {addr}: {e}; mirror off")],
+                ));
+            }
+            let opts = rerun::ServerOptions {
+                memory_limit: rerun::MemoryLimit::from_fraction_of_total(0.25),
+                ..Default::default()
+            };
+            let rec = builder()
+                .serve_grpc_opts(addr.ip().to_string(), addr.port(), opts)
+                .map_err(|e| format!("--rerun serve={addr}: {e}"))?;
+            Ok((Some(rec), None, Vec::new()))
+        }
+        Mode::Connect(url) => match grpc(url) {
+            Ok((rec, sink)) => Ok((Some(rec), Some(sink), Vec::new())),
+            Err(e) => Ok((None, None, vec![format!("Rerun: {e}; mirror off")])),
+        },
+        Mode::Spawn => {
+            let opts = rerun::SpawnOptions {
+                port: super::mode::DEFAULT_PORT,
+                ..Default::default()
+            };
+            match rerun::spawn(&opts) {
+                Ok(info) => {
+                    let url = format!("rerun+http://127.0.0.1:{}/proxy", info.port);
+                    match grpc(&url) {
+                        Ok((rec, sink)) => Ok((Some(rec), Some(sink), Vec::new())),
+                        Err(e) => Ok((None, None, vec![format!("Rerun: {e}; mirror off")])),
+                    }
+                }
+                Err(e) => Ok((
+                    None,
+                    None,
+                    vec![format!("Rerun: could not start a viewer: {e}; mirror off")],
+                )),
+            }
+        }
+    }
+}
+
+impl Link {
+    pub(super) fn start(mode: Mode, params: &RerunParams, engine: &Engine) -> Result<Link, String> {
+        let (rec, grpc, early) = open(&mode)?;
+        let (tx, rx) = sync_channel(QUEUE);
+        let (warn_tx, warn_rx) = std::sync::mpsc::channel();
+        let (done_tx, done_rx) = sync_channel(1);
+        for w in early {
+            warn_tx.send(w).ok();
+        }
+        let info = SceneInfo::of(engine, params);
+        let lossy = !matches!(mode, Mode::Save(_));
+        let serving = matches!(mode, Mode::Serve(_));
+        let target = match &mode {
+            Mode::Connect(url) => url.clone(),
+            Mode::Spawn => "the spawned viewer".into(),
+            m => m.describe(),
+        };
+        let thread = std::thread::Builder::new()
+            .name("rerun-mirror".into())
+            .spawn(move || {
+                if let Some(rec) = rec {
+                    run(rec, grpc, serving, info, &target, rx, &warn_tx);
+                } else {
+                    // No stream: take messages until told to finish, log nothing.
+                    while let Ok(Ctl::Msg(_)) = rx.recv() {}
+                }
+                done_tx.send(()).ok();
+            })
+            .map_err(|e| format!("Rerun: cannot start the logging thread: {e}"))?;
+        Ok(Link {
+            tx,
+            lossy,
+            dropped: 0,
+            warned_drop: false,
+            warn_rx,
+            done_rx,
+            thread: Some(thread),
+        })
+    }
+
+    pub(super) fn send(&mut self, msg: Msg) {
+        if self.lossy {
+            match self.tx.try_send(Ctl::Msg(msg)) {
+                Ok(()) => {}
+                Err(TrySendError::Full(_)) => self.dropped += 1,
+                Err(TrySendError::Disconnected(_)) => {}
+            }
+        } else {
+            self.tx.send(Ctl::Msg(msg)).ok();
+        }
+    }
+
+    pub(super) fn warnings(&mut self) -> Vec<String> {
+        let mut w: Vec<String> = self.warn_rx.try_iter().collect();
+        if self.dropped > 0 && !self.warned_drop {
+            self.warned_drop = true;
+            w.push(format!(
+                "Rerun: the viewer is not keeping up; {} frames dropped so far (the run goes on)",
+                self.dropped
+            ));
+        }
+        w
+    }
+
+    pub(super) fn finish(mut self) -> Vec<String> {
+        // The finish request itself may wait for room; never longer than the grace period.
+        let start = Instant::now();
+        let mut req = Ctl::Finish;
+        loop {
+            match self.tx.try_send(req) {
+                Ok(()) => break,
+                Err(TrySendError::Full(r)) if start.elapsed() < FINISH_WAIT => {
+                    req = r;
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                Err(_) => break,
+            }
+        }
+        let left = FINISH_WAIT.saturating_sub(start.elapsed());
+        let mut w = Vec::new();
+        match self.done_rx.recv_timeout(left) {
+            Ok(()) => {
+                if let Some(t) = self.thread.take() {
+                    t.join().ok();
+                }
+            }
+            Err(_) => w.push(format!(
+                "Rerun: the viewer did not take the rest of the recording within {} s; left behind",
+                FINISH_WAIT.as_secs()
+            )),
+        }
+        if self.dropped > 0 {
+            self.warned_drop = false;
+        }
+        w.extend(self.warnings());
+        w
+    }
+}
+
+/// The logging loop: static scene and layout first, then frames and events until told to
+/// finish. A network viewer that does not answer, or goes away, ends the logging.
+#[allow(clippy::too_many_arguments)]
+fn run(
+    rec: RecordingStream,
+    grpc: Option<Arc<GrpcSink>>,
+    serving: bool,
+    info: SceneInfo,
+    target: &str,
+    rx: Receiver<Ctl>,
+    warn: &std::sync::mpsc::Sender<String>,
+) {
+    use rerun::external::re_grpc_client::write::ClientConnectionState as S;
+    let started = Instant::now();
+    // Simulated time only: no wall-clock column, so the same inputs give the same data.
+    rec.set_log_time_enabled(false);
+    let mut scene = scene::Scene::new(&info);
+    if let Err(e) = scene
+        .log_static(&rec, &info)
+        .and_then(|()| layout::send(&rec))
+    {
+        warn.send(format!("Rerun: {e}; mirror off")).ok();
+        return;
+    }
+    let mut alive = true;
+    let mut connected_once = false;
+    let mut pending_since: Option<Instant> = None;
+    // A viewer sees batches every 200 ms; a file takes them every 5 s (each chunk carries its
+    // schema: small batches would multiply the file's size when a run is paced).
+    let every = if grpc.is_some() || serving {
+        Duration::from_millis(200)
+    } else {
+        Duration::from_secs(5)
+    };
+    let msg_is_idle_or_late = |t0: Instant| t0.elapsed() >= every;
+    loop {
+        // A quiet queue sends the batch, so a live viewer is at most one wait behind.
+        let msg = match rx.recv_timeout(Duration::from_millis(50)) {
+            Ok(Ctl::Msg(m)) => Some(m),
+            Ok(Ctl::Finish) | Err(RecvTimeoutError::Disconnected) => break,
+            Err(RecvTimeoutError::Timeout) => None,
+        };
+        if let Some(g) = &grpc
+            && alive
+        {
+            match g.status() {
+                S::Connected => connected_once = true,
+                S::Connecting { .. } if !connected_once && started.elapsed() > CONNECT_GRACE => {
+                    warn.send(format!(
+                        "Rerun: no viewer answered at {target} within {} s; mirror off (the run goes on)",
+                        CONNECT_GRACE.as_secs()
+                    ))
+                    .ok();
+                    alive = false;
+                }
+                S::Disconnected(_) => {
+                    warn.send(format!(
+                        "Rerun: the viewer at {target} went away; mirror off (the run goes on)"
+                    ))
+                    .ok();
+                    alive = false;
+                }
+                S::Connecting { .. } => {}
+            }
+        }
+        if !alive {
+            continue;
+        }
+        let r = match msg {
+            Some(Msg::Frame(f)) => {
+                pending_since.get_or_insert_with(Instant::now);
+                scene.log_frame(&rec, &f)
+            }
+            Some(Msg::Event(t, text)) => scene.log_event(&rec, t, &text),
+            None => Ok(()),
+        };
+        // Batches go out on that clock (or when full): big chunks when the run is fast, a
+        // live view when it is paced.
+        let r = r.and_then(|()| match pending_since {
+            Some(t0) if msg_is_idle_or_late(t0) => {
+                pending_since = None;
+                scene.flush(&rec)
+            }
+            _ => Ok(()),
+        });
+        if let Err(e) = r {
+            warn.send(format!("Rerun: {e}; mirror off")).ok();
+            alive = false;
+        }
+    }
+    if !alive {
+        if grpc.is_some() {
+            // Dropping a client that lost its viewer waits on its flush; leave it to the OS.
+            std::mem::forget(rec);
+        }
+        return;
+    }
+    if let Err(e) = scene.finish(&rec) {
+        warn.send(format!("Rerun: {e}")).ok();
+    }
+    match &grpc {
+        Some(g) if !matches!(g.status(), S::Connected) => {
+            warn.send(format!(
+                "Rerun: no viewer answered at {target}; the recording was not delivered (the run's other outputs are complete)"
+            ))
+            .ok();
+            std::mem::forget(rec);
+        }
+        Some(_) => {
+            if let Err(e) = rec.flush_with_timeout(Duration::from_secs(3)) {
+                warn.send(format!("Rerun: sending the rest to the viewer: {e}"))
+                    .ok();
+            }
+        }
+        None => {
+            // A file (or the server's buffer) takes everything.
+            if let Err(e) = rec.flush_with_timeout(Duration::from_secs(600)) {
+                warn.send(format!("Rerun: flushing the recording: {e}"))
+                    .ok();
+            }
+        }
+    }
+}

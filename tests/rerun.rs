@@ -1,0 +1,248 @@
+//! The Rerun mirror through the real binary: a saved recording read back holds the promised
+//! entities and equals the CSV; an absent viewer and a viewer that dies mid-run cost a warning,
+//! never the run or its CSV.
+#![cfg(feature = "rerun")]
+
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs;
+use std::io::BufReader;
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn cabin(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cabin"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cabin-rerun-{name}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn free_port() -> u16 {
+    TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+/// CSV rows as (time, column → value).
+fn csv(path: &Path) -> Vec<BTreeMap<String, f64>> {
+    let text = fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .zip(l.split(','))
+                .map(|(h, v)| (h.to_string(), v.parse().unwrap()))
+                .collect()
+        })
+        .collect()
+}
+
+/// Every data chunk of the recording (the blueprint's chunks left out), by entity path.
+fn chunks(path: &Path) -> BTreeMap<String, Vec<Chunk>> {
+    let file = BufReader::new(fs::File::open(path).unwrap());
+    let mut out: BTreeMap<String, Vec<Chunk>> = BTreeMap::new();
+    for msg in DecoderApp::decode_lazy(file) {
+        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("a valid .rrd") {
+            if store.is_blueprint() {
+                continue;
+            }
+            let c = Chunk::from_arrow_msg(&arrow).unwrap();
+            out.entry(c.entity_path().to_string()).or_default().push(c);
+        }
+    }
+    out
+}
+
+/// (sim time in s, first f64 of the component) of every row of an entity.
+fn values(chunks: &[Chunk], component: &'static str) -> Vec<(f64, f64)> {
+    let mut v = Vec::new();
+    for c in chunks {
+        if c.is_static() {
+            continue;
+        }
+        let times = c.iter_indices(&"sim_time".into()).map(|(t, _)| t.as_i64());
+        let data = c.iter_slices::<f64>(component.into());
+        for (t, d) in times.zip(data) {
+            if let Some(&x) = d.first() {
+                v.push((t as f64 * 1e-9, x));
+            }
+        }
+    }
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    v
+}
+
+#[test]
+fn a_saved_recording_holds_the_scene_and_equals_the_csv() {
+    let d = tmp("save");
+    let o = cabin(
+        &d,
+        &[
+            "play",
+            "--cycle",
+            "lap",
+            "--rerun",
+            "save=lap.rrd",
+            "--out",
+            "lap.csv",
+            "-q",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rec = chunks(&d.join("lap.rrd"));
+    let paths: BTreeSet<&str> = rec.keys().map(|s| s.as_str()).collect();
+    for p in [
+        "/world",
+        "/world/road",
+        "/world/ground",
+        "/world/vehicle",
+        "/world/vehicle/body",
+        "/world/vehicle/cabin",
+        "/world/vehicle/wheel_fl",
+        "/world/vehicle/wheel_rr/tyre",
+        "/world/vehicle/wheel_forces",
+        "/world/trajectory/head",
+        "/world/trajectory/00000",
+        "/events",
+    ]
+    .into_iter()
+    .chain(cabin::mirror::series::SERIES.iter().map(|s| s.path))
+    {
+        assert!(paths.contains(p), "{p} missing from {paths:?}");
+    }
+
+    // The cabin temperature equals the CSV at every CSV time (to the CSV's 4 decimals).
+    let rows = csv(&d.join("lap.csv"));
+    let t_cabin = values(&rec["/thermal/cabin_temp_c"], "Scalars:scalars");
+    let rh = values(&rec["/humidity/cabin_rh"], "Scalars:scalars");
+    for row in &rows {
+        let t = row["time_s"];
+        let find = |v: &[(f64, f64)]| {
+            v.iter()
+                .find(|(tv, _)| (tv - t).abs() < 1e-6)
+                .unwrap_or_else(|| panic!("no value at {t} s"))
+                .1
+        };
+        assert!(
+            (find(&t_cabin) - row["t_cabin_c"]).abs() <= 0.5e-4 + 1e-12,
+            "{t} s"
+        );
+        assert!(
+            (find(&rh) - row["rh_cabin"]).abs() <= 0.5e-5 + 1e-12,
+            "{t} s"
+        );
+    }
+    // One sample per step start (dt 0.1 s) and the end (the lap ends at 112.47 s, which the
+    // 1 Hz CSV does not reach; the last, shortened step's start is superseded by the end);
+    // one pose per frame (25 Hz) and the end.
+    let end = t_cabin.last().unwrap().0;
+    assert!(end > 112.0 && end < 113.0, "{end}");
+    assert_eq!(t_cabin.len(), (end / 0.1 - 1e-6).ceil() as usize);
+    let poses = rec["/world/vehicle"]
+        .iter()
+        .filter(|c| !c.is_static())
+        .map(|c| c.num_rows())
+        .sum::<usize>();
+    assert_eq!(
+        poses,
+        (end * 25.0 + 1e-9).floor() as usize + 2,
+        "the grid and the end"
+    );
+    // The trajectory's closed segments hold every frame once (plus one shared point each).
+    let seg_rows: usize = rec
+        .iter()
+        .filter(|(p, _)| p.starts_with("/world/trajectory/0"))
+        .map(|(_, c)| c.len())
+        .sum();
+    assert_eq!(seg_rows, ((poses - 1) as f64 / 125.0).ceil() as usize);
+}
+
+#[test]
+fn an_absent_viewer_costs_a_warning_not_the_run() {
+    let d = tmp("absent");
+    let port = free_port();
+    let url = format!("connect=rerun+http://127.0.0.1:{port}/proxy");
+    let o = cabin(
+        &d,
+        &[
+            "play", "--cycle", "lap", "--rerun", &url, "--out", "t.csv", "-q",
+        ],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("no viewer answered"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let rows = csv(&d.join("t.csv"));
+    assert_eq!(rows.len(), 113, "every row of the 112.4 s lap at 1 Hz");
+}
+
+#[test]
+fn a_viewer_killed_mid_run_costs_a_warning_not_the_run() {
+    let d = tmp("killed");
+    let port = free_port();
+    // A second cabin serves a Rerun gRPC proxy: the first streams to it like to a viewer.
+    let mut server = Command::new(env!("CARGO_BIN_EXE_cabin"))
+        .current_dir(&d)
+        .args([
+            "play",
+            "--cycle",
+            "udds",
+            "--pace",
+            "50",
+            "-q",
+            "--rerun",
+            &format!("serve={port}"),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(10),
+            "the server never bound"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let client = Command::new(env!("CARGO_BIN_EXE_cabin"))
+        .current_dir(&d)
+        .args([
+            "play",
+            "--cycle",
+            "udds",
+            "--pace",
+            "400",
+            "--out",
+            "t.csv",
+            "-q",
+            "--rerun",
+            &format!("connect=127.0.0.1:{port}"),
+        ])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    server.kill().unwrap();
+    server.wait().unwrap();
+    let o = client.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("went away"), "{err}");
+    let rows = csv(&d.join("t.csv"));
+    assert_eq!(rows.len(), 1370, "every row of UDDS (1369 s) at 1 Hz");
+}
