@@ -246,3 +246,59 @@ fn a_viewer_killed_mid_run_costs_a_warning_not_the_run() {
     let rows = csv(&d.join("t.csv"));
     assert_eq!(rows.len(), 1370, "every row of UDDS (1369 s) at 1 Hz");
 }
+
+/// The workbench mirrors too: its header says so, its keys land in the event log at their
+/// simulated time, and a restart starts a new recording beside the first.
+#[test]
+fn the_workbench_logs_its_keys_and_restarts_into_a_new_file() {
+    use cabin::config::Config;
+    use cabin::mirror::RerunParams;
+    use cabin::tui::app::App;
+    use cabin::tui::keymap::{Action, Keymap};
+    use cabin::tui::theme::Theme;
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+
+    let d = tmp("tui");
+    let file = d.join("session.rrd");
+    let lap = cabin::cycle::load("lap", Path::new("cycles")).unwrap();
+    let mut a = App::new(Config::default(), lap, Path::new("cycles")).unwrap();
+    a.mirror_to(RerunParams {
+        mode: format!("save={}", file.display()),
+        ..Default::default()
+    })
+    .unwrap();
+    let keys = Keymap::new(&BTreeMap::new()).unwrap();
+    let mut t = Terminal::new(TestBackend::new(100, 30)).unwrap();
+    t.draw(|f| cabin::tui::ui::draw(f, &a, &keys, &Theme { color: false }))
+        .unwrap();
+    let top: String = (0..100)
+        .map(|x| t.backend().buffer()[(x, 0)].symbol().to_string())
+        .collect();
+    assert!(top.contains("◆ rerun"), "{top}");
+    for _ in 0..50 {
+        a.step_once();
+    }
+    a.handle(Action::ToggleAc);
+    for _ in 0..50 {
+        a.step_once();
+    }
+    a.handle(Action::Restart);
+    a.step_once();
+    a.close().unwrap();
+
+    let rec = chunks(&file);
+    let mut texts = Vec::new();
+    for c in &rec["/events"] {
+        for s in c.iter_slices::<String>("TextLog:text".into()) {
+            texts.extend(s.iter().map(|t| t.to_string()));
+        }
+    }
+    assert!(
+        texts.iter().any(|t| t == "hvac.ac = false (workbench)"),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t == "cycle lap start"), "{texts:?}");
+    let second = d.join("session-2.rrd");
+    assert!(chunks(&second).contains_key("/thermal/cabin_temp_c"));
+}

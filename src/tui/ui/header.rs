@@ -39,7 +39,10 @@ pub fn header(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
         Span::raw(format!("h:{} ", cfg.convection.model.name())),
     ];
     if app.recording {
-        spans.push(Span::styled("● REC", th.alert()));
+        spans.push(Span::styled("● REC ", th.alert()));
+    }
+    if app.mirror.is_some() {
+        spans.push(Span::styled("◆ rerun", th.title()));
     }
     f.render_widget(Paragraph::new(Line::from(spans)), area);
 }
