@@ -187,37 +187,61 @@ impl Link {
     }
 
     pub(super) fn finish(mut self) -> Vec<String> {
-        // The finish request itself may wait for room; never longer than the grace period.
+        self.close()
+    }
+
+    /// Tell the logger to finish and wait for it: without limit for a file (it is written
+    /// completely), a few seconds for a viewer. Idempotent.
+    fn close(&mut self) -> Vec<String> {
+        let Some(thread) = self.thread.take() else {
+            return Vec::new();
+        };
         let start = Instant::now();
         let mut req = Ctl::Finish;
-        loop {
-            match self.tx.try_send(req) {
-                Ok(()) => break,
-                Err(TrySendError::Full(r)) if start.elapsed() < FINISH_WAIT => {
-                    req = r;
-                    std::thread::sleep(Duration::from_millis(5));
+        if self.lossy {
+            // The request itself may wait for room; never longer than the grace period.
+            loop {
+                match self.tx.try_send(req) {
+                    Ok(()) => break,
+                    Err(TrySendError::Full(r)) if start.elapsed() < FINISH_WAIT => {
+                        req = r;
+                        std::thread::sleep(Duration::from_millis(5));
+                    }
+                    Err(_) => break,
                 }
-                Err(_) => break,
             }
+        } else {
+            self.tx.send(req).ok();
         }
-        let left = FINISH_WAIT.saturating_sub(start.elapsed());
         let mut w = Vec::new();
-        match self.done_rx.recv_timeout(left) {
-            Ok(()) => {
-                if let Some(t) = self.thread.take() {
-                    t.join().ok();
-                }
-            }
-            Err(_) => w.push(format!(
+        let done = if self.lossy {
+            self.done_rx
+                .recv_timeout(FINISH_WAIT.saturating_sub(start.elapsed()))
+                .is_ok()
+        } else {
+            self.done_rx.recv().is_ok()
+        };
+        if done {
+            thread.join().ok();
+        } else {
+            w.push(format!(
                 "Rerun: the viewer did not take the rest of the recording within {} s; left behind",
                 FINISH_WAIT.as_secs()
-            )),
+            ));
         }
-        if self.dropped > 0 {
-            self.warned_drop = false;
-        }
+        self.warned_drop = false;
         w.extend(self.warnings());
         w
+    }
+}
+
+/// A mirror dropped without `finish` (an error ended the run early) still closes its
+/// recording, so a file keeps what was logged.
+impl Drop for Link {
+    fn drop(&mut self) {
+        for w in self.close() {
+            eprintln!("warning: {w}");
+        }
     }
 }
 
