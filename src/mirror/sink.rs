@@ -100,26 +100,51 @@ fn open(mode: &Mode) -> Result<Opened, String> {
             Err(e) => Ok((None, None, vec![format!("Rerun: {e}; mirror off")])),
         },
         Mode::Spawn => {
-            let opts = rerun::SpawnOptions {
-                port: super::mode::DEFAULT_PORT,
-                ..Default::default()
-            };
-            match rerun::spawn(&opts) {
-                Ok(info) => {
-                    let url = format!("rerun+http://127.0.0.1:{}/proxy", info.port);
-                    match grpc(&url) {
-                        Ok((rec, sink)) => Ok((Some(rec), Some(sink), Vec::new())),
-                        Err(e) => Ok((None, None, vec![format!("Rerun: {e}; mirror off")])),
-                    }
-                }
-                Err(e) => Ok((
-                    None,
-                    None,
-                    vec![format!("Rerun: could not start a viewer: {e}; mirror off")],
-                )),
+            let port = super::mode::DEFAULT_PORT;
+            if let Err(e) = spawn_viewer(port) {
+                return Ok((None, None, vec![format!("Rerun: {e}; mirror off")]));
+            }
+            let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+            match grpc(&url) {
+                Ok((rec, sink)) => Ok((Some(rec), Some(sink), Vec::new())),
+                Err(e) => Ok((None, None, vec![format!("Rerun: {e}; mirror off")])),
             }
         }
     }
+}
+
+/// Start `rerun` from PATH listening on `port`, unless a viewer already listens there.
+/// Its output goes nowhere (it would draw over the workbench) and it runs in its own
+/// process group, so it outlives the run and a Ctrl-C meant for cabin.
+fn spawn_viewer(port: u16) -> Result<(), String> {
+    use std::net::{SocketAddr, TcpStream};
+    use std::process::{Command, Stdio};
+    let addr = SocketAddr::from(([127, 0, 0, 1], port));
+    let up = || TcpStream::connect_timeout(&addr, Duration::from_millis(100)).is_ok();
+    if up() {
+        return Ok(());
+    }
+    let mut cmd = Command::new("rerun");
+    cmd.args(["--port", &port.to_string()])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::CommandExt;
+        cmd.process_group(0);
+    }
+    cmd.spawn().map_err(|e| {
+        format!("could not start a viewer (`rerun` from PATH: {e}; `pip install rerun-sdk==0.36.3` brings it)")
+    })?;
+    let start = Instant::now();
+    while !up() {
+        if start.elapsed() > Duration::from_secs(10) {
+            return Err(format!("the viewer started but does not listen on {addr}"));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Ok(())
 }
 
 impl Link {
