@@ -15,8 +15,12 @@ fn err(e: impl std::fmt::Display) -> String {
 /// The timeline every entity is logged on: simulated seconds.
 pub const TIMELINE: &str = "sim_time";
 
-/// The mass-centre trajectory's colour (the cabin amber of the workbench).
-const TRAIL: [u8; 4] = [255, 176, 0, 255];
+/// The mass-centre trajectory's look: the cabin amber of the workbench, 2 points wide.
+fn trail_style(strips: rerun::LineStrips3D) -> rerun::LineStrips3D {
+    strips
+        .with_colors([rerun::Color::from_rgb(255, 176, 0)])
+        .with_radii([rerun::Radius::new_ui_points(2.0)])
+}
 
 const WHEELS: [&str; 4] = ["wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr"];
 
@@ -257,11 +261,7 @@ impl Scene {
         .map_err(err)?;
         rec.log_static(
             "/world/trajectory/head",
-            &rerun::LineStrips3D::update_fields()
-                .with_colors([rerun::Color::from_unmultiplied_rgba(
-                    TRAIL[0], TRAIL[1], TRAIL[2], TRAIL[3],
-                )])
-                .with_radii([rerun::Radius::new_ui_points(2.0)]),
+            &trail_style(rerun::LineStrips3D::update_fields()),
         )
         .map_err(err)?;
         for s in SERIES {
@@ -379,17 +379,7 @@ impl Scene {
         self.open.push(p);
         if self.open.len() > self.segment_frames {
             rec.set_duration_secs(TIMELINE, t_s);
-            rec.log(
-                format!("/world/trajectory/{:05}", self.closed),
-                &rerun::LineStrips3D::new([self.open.as_slice()])
-                    .with_colors([rerun::Color::from_unmultiplied_rgba(
-                        TRAIL[0], TRAIL[1], TRAIL[2], TRAIL[3],
-                    )])
-                    .with_radii([rerun::Radius::new_ui_points(2.0)]),
-            )
-            .map_err(err)?;
-            self.closed += 1;
-            self.open.clear();
+            self.close_segment(rec)?;
             self.open.push(p);
         }
         let stride = self.open.len().div_ceil(4).max(1);
@@ -414,18 +404,20 @@ impl Scene {
     pub(super) fn finish(&mut self, rec: &RecordingStream) -> R {
         self.flush(rec)?;
         if self.open.len() >= 2 {
-            rec.log(
-                format!("/world/trajectory/{:05}", self.closed),
-                &rerun::LineStrips3D::new([self.open.as_slice()])
-                    .with_colors([rerun::Color::from_unmultiplied_rgba(
-                        TRAIL[0], TRAIL[1], TRAIL[2], TRAIL[3],
-                    )])
-                    .with_radii([rerun::Radius::new_ui_points(2.0)]),
-            )
-            .map_err(err)?;
-            self.closed += 1;
-            self.open.clear();
+            self.close_segment(rec)?;
         }
+        Ok(())
+    }
+
+    /// Log the open segment on its own entity, at the stream's current time, and start over.
+    fn close_segment(&mut self, rec: &RecordingStream) -> R {
+        rec.log(
+            format!("/world/trajectory/{:05}", self.closed),
+            &trail_style(rerun::LineStrips3D::new([self.open.as_slice()])),
+        )
+        .map_err(err)?;
+        self.closed += 1;
+        self.open.clear();
         Ok(())
     }
 }
