@@ -1,24 +1,10 @@
 //! The real binary: play's outputs, determinism, scripts, cycles listing, and every kind of
 //! bad input answered with a clear message (file, line, field) and no panic.
 
+mod common;
+use common::{cabin, command, tmp};
 use std::fs;
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn cabin(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cabin"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cabin-cli-{name}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -435,9 +421,9 @@ fn bad_config_is_reported_with_file_line_and_key() {
 #[test]
 fn ctrl_c_flushes_what_ran() {
     let d = tmp("sigint");
-    let child = Command::new(env!("CARGO_BIN_EXE_cabin"))
-        .current_dir(&d)
-        .args([
+    let child = command(
+        &d,
+        &[
             "play",
             "--cycle",
             "udds",
@@ -448,10 +434,11 @@ fn ctrl_c_flushes_what_ran() {
             "--summary",
             "s.json",
             "-q",
-        ])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
+        ],
+    )
+    .stderr(std::process::Stdio::piped())
+    .spawn()
+    .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
     let _ = Command::new("kill")
         .args(["-INT", &child.id().to_string()])

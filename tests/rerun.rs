@@ -3,30 +3,17 @@
 //! never the run or its CSV.
 #![cfg(feature = "rerun")]
 
+mod common;
+use common::{cabin, command, tmp};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
 use std::io::BufReader;
 use std::net::{TcpListener, TcpStream};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
+use std::process::Stdio;
 use std::time::{Duration, Instant};
-
-fn cabin(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cabin"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cabin-rerun-{name}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn free_port() -> u16 {
     TcpListener::bind("127.0.0.1:0")
@@ -195,9 +182,9 @@ fn a_viewer_killed_mid_run_costs_a_warning_not_the_run() {
     let d = tmp("killed");
     let port = free_port();
     // A second cabin serves a Rerun gRPC proxy: the first streams to it like to a viewer.
-    let mut server = Command::new(env!("CARGO_BIN_EXE_cabin"))
-        .current_dir(&d)
-        .args([
+    let mut server = command(
+        &d,
+        &[
             "play",
             "--cycle",
             "udds",
@@ -206,11 +193,12 @@ fn a_viewer_killed_mid_run_costs_a_warning_not_the_run() {
             "-q",
             "--rerun",
             &format!("serve={port}"),
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+        ],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
     let t0 = Instant::now();
     while TcpStream::connect(("127.0.0.1", port)).is_err() {
         assert!(
@@ -219,9 +207,9 @@ fn a_viewer_killed_mid_run_costs_a_warning_not_the_run() {
         );
         std::thread::sleep(Duration::from_millis(20));
     }
-    let client = Command::new(env!("CARGO_BIN_EXE_cabin"))
-        .current_dir(&d)
-        .args([
+    let client = command(
+        &d,
+        &[
             "play",
             "--cycle",
             "udds",
@@ -232,10 +220,11 @@ fn a_viewer_killed_mid_run_costs_a_warning_not_the_run() {
             "-q",
             "--rerun",
             &format!("connect=127.0.0.1:{port}"),
-        ])
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+        ],
+    )
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
     std::thread::sleep(Duration::from_millis(1500));
     server.kill().unwrap();
     server.wait().unwrap();
