@@ -79,6 +79,20 @@ pub struct Engine {
     next_pose: Pose,
     pub totals: Totals,
     initial_energy_j: f64,
+    /// Step with the AVX2 build of `advance` (the CPU has it).
+    wide: bool,
+}
+
+/// Whether this CPU runs the AVX2 build of the step.
+fn wide_simd() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 impl Engine {
@@ -110,6 +124,7 @@ impl Engine {
                 t_cabin_max_c: f64::NEG_INFINITY,
                 ..Default::default()
             },
+            wide: wide_simd(),
         };
         e.peek();
         Ok(e)
@@ -137,6 +152,7 @@ impl Engine {
     }
 
     /// Kinematics at `t_s`, sampled forward from the last hints.
+    #[inline(always)]
     fn sample_at(&mut self, t_s: f64) -> (Kinematics, CycleSample, Pose) {
         let s = self.cycle.sample(t_s, self.cycle_hint);
         self.cycle_hint = s.index;
@@ -173,6 +189,7 @@ impl Engine {
 
     /// Kinematics at the start of a step at `t_s` (the last step's end, unless a step was
     /// shortened or this is the first).
+    #[inline(always)]
     fn kinematics(&mut self, t_s: f64) -> Kinematics {
         if self.next_t_s != t_s {
             (self.next_k, self.next_sample, self.next_pose) = self.sample_at(t_s);
@@ -194,6 +211,26 @@ impl Engine {
 
     /// One fixed step (shortened to land exactly on the cycle's end). No-op when finished.
     pub fn advance(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only when the CPU reports AVX2 (`wide_simd`).
+            return unsafe { self.advance_avx2() };
+        }
+        self.advance_any();
+    }
+
+    /// The same step compiled for AVX2: the array updates go four wide instead of two. No
+    /// fused multiply-add (Rust never contracts `a * b + c`) and no reassociation, so the
+    /// numbers are bit for bit those of the baseline build (a test checks).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn advance_avx2(&mut self) {
+        self.advance_any();
+    }
+
+    /// The step, inlined into each instruction-set variant of `advance`.
+    #[inline(always)]
+    fn advance_any(&mut self) {
         if self.finished() {
             return;
         }
@@ -226,6 +263,7 @@ fn steps_to(end_s: f64, dt_s: f64) -> u64 {
     n
 }
 
+#[inline(always)]
 fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setpoint_c: f64) {
     for (acc, f) in tot.flows.iter_mut().zip(&m.applied) {
         *acc += f * dt;
@@ -409,4 +447,57 @@ pub struct Summary {
     pub residual_co2_max_step_g: f64,
     pub stored_energy_change_kj: f64,
     pub ideal_mode: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ConfigBuilder;
+    use std::path::Path;
+
+    /// The AVX2 build of the step and the baseline one give the same bits at every step.
+    #[test]
+    fn wide_and_baseline_steps_agree_bit_for_bit() {
+        if !wide_simd() {
+            eprintln!("no AVX2 on this CPU: only the baseline step runs here");
+            return;
+        }
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let variants: [(&str, &[&str]); 3] = [
+            ("udds", &[]),
+            ("lap", &["control.mode=auto", "ambient.t_c=38"]),
+            (
+                "us06",
+                &[
+                    "vehicle.powertrain=ev",
+                    "ambient.t_c=-5",
+                    "sim.integrator=heun",
+                ],
+            ),
+        ];
+        for (name, sets) in variants {
+            let mut b = ConfigBuilder::default();
+            for kv in sets {
+                b.set(kv).unwrap();
+            }
+            let cfg = b.build().unwrap();
+            let cycle = crate::cycle::load(name, dir).unwrap();
+            let mut wide = Engine::new(cfg.clone(), cycle.clone()).unwrap();
+            let mut base = Engine::new(cfg, cycle).unwrap();
+            assert!(wide.wide);
+            base.wide = false;
+            while !wide.finished() {
+                wide.advance();
+                base.advance();
+                assert_eq!(
+                    wide.signals(),
+                    base.signals(),
+                    "{name} at {} s",
+                    wide.time_s()
+                );
+                assert_eq!(wide.totals, base.totals, "{name} at {} s", wide.time_s());
+            }
+            assert!(base.finished());
+        }
+    }
 }

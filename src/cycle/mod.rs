@@ -112,6 +112,7 @@ impl Cycle {
 
     /// Sample at time `t_s`, starting the segment search at `hint` (the last index), so a
     /// forward-stepping caller pays O(1). Outside the cycle the end values hold, at rest.
+    #[inline(always)]
     pub fn sample(&self, t_s: f64, hint: usize) -> CycleSample {
         if self.laps > 1 {
             let pass = self.pass_s();
@@ -128,6 +129,7 @@ impl Cycle {
         self.sample_pass(t_s, hint)
     }
 
+    #[inline(always)]
     fn sample_pass(&self, t_s: f64, hint: usize) -> CycleSample {
         let n = self.time_s.len();
         if t_s >= self.time_s[n - 1] {

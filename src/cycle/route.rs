@@ -82,6 +82,7 @@ impl Route {
     }
 
     /// Pose at a cycle sample; `hint` carries the track segment between calls.
+    #[inline(always)]
     pub fn pose(&self, cycle: &Cycle, s: &CycleSample, hint: &mut usize) -> Pose {
         match self {
             Route::Straight { yaw_rad, sin_cos } => {

@@ -185,6 +185,7 @@ impl Eval {
 
 /// Every flux at state `s` under kinematics `k`, with the step's discrete inputs held.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(super) fn eval(
     cfg: &Config,
     d: &Derived,

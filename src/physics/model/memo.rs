@@ -93,6 +93,7 @@ impl HCache {
         }
     }
 
+    #[inline(always)]
     pub(super) fn get(&mut self, cfg: &Config, pr3: f64, speed_mps: f64) -> f64 {
         let v = speed_mps + cfg.convection.wind_mps;
         if let Some(&(_, h)) = self.entries.iter().find(|(s, _)| *s == v) {

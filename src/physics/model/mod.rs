@@ -359,6 +359,7 @@ impl Model {
     }
 
     /// Sun on the surfaces at the step's start (sun and heading), memoised.
+    #[inline(always)]
     fn refresh_solar(&mut self, t_s: f64, yaw_rad: f64) {
         // The sun moves 0.04° in 10 s (surface irradiance by well under 0.1 %): refresh
         // it every 10 simulated seconds.
@@ -381,6 +382,7 @@ impl Model {
     /// AB2 applies 1.5 × this step's fluxes − 0.5 × the last's, Heun averages the fluxes at
     /// the start and at an Euler prediction of the end. Controller, gear, sun and actuator
     /// lags are sampled once per step.
+    #[inline(always)]
     pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) {
         if dt != self.lag_dt {
             let h = &self.cfg.hvac;
