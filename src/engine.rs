@@ -211,29 +211,39 @@ impl Engine {
 
     /// One fixed step (shortened to land exactly on the cycle's end). No-op when finished.
     pub fn advance(&mut self) {
+        self.advance_by(1);
+    }
+
+    /// `n` steps back to back (fewer if the run ends first): what `n` calls of `advance`
+    /// do, without returning to the caller between them.
+    pub fn advance_by(&mut self, n: u64) {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only when the CPU reports AVX2 (`wide_simd`).
-            return unsafe { self.advance_avx2() };
+            return unsafe { self.advance_by_avx2(n) };
         }
-        self.advance_any();
+        self.advance_by_any(n);
     }
 
-    /// The same step compiled for AVX2: the array updates go four wide instead of two. No
+    /// The same steps compiled for AVX2: the array updates go four wide instead of two. No
     /// fused multiply-add (Rust never contracts `a * b + c`) and no reassociation, so the
     /// numbers are bit for bit those of the baseline build (a test checks).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn advance_avx2(&mut self) {
-        self.advance_any();
+    fn advance_by_avx2(&mut self, n: u64) {
+        self.advance_by_any(n);
     }
 
-    /// The step, inlined into each instruction-set variant of `advance`.
+    #[inline(always)]
+    fn advance_by_any(&mut self, n: u64) {
+        for _ in 0..n.min(self.n_steps.saturating_sub(self.steps)) {
+            self.advance_any();
+        }
+    }
+
+    /// One step, inlined into each instruction-set variant of `advance_by`.
     #[inline(always)]
     fn advance_any(&mut self) {
-        if self.finished() {
-            return;
-        }
         let t = self.steps as f64 * self.dt_s;
         let dt = self.dt_s.min(self.end_s - t);
         let k0 = self.kinematics(t);
@@ -499,5 +509,24 @@ mod tests {
             }
             assert!(base.finished());
         }
+    }
+
+    /// A run of steps is the same steps one by one, and stops at the end of the run.
+    #[test]
+    fn advance_by_is_repeated_advance() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let cycle = crate::cycle::load("lap", dir).unwrap();
+        let mut one = Engine::new(Config::default(), cycle.clone()).unwrap();
+        let mut run = Engine::new(Config::default(), cycle).unwrap();
+        while !run.finished() {
+            run.advance_by(7);
+            for _ in 0..7 {
+                one.advance();
+            }
+            assert_eq!(one.steps(), run.steps());
+            assert_eq!(one.signals(), run.signals());
+            assert_eq!(one.totals, run.totals);
+        }
+        assert_eq!(run.steps(), steps_to(run.end_s(), run.dt_s()));
     }
 }

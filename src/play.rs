@@ -170,12 +170,21 @@ pub fn run_observed(
             }
             next_event += 1;
         }
-        engine.advance();
+        let wants_rows = csv.is_some() || observe.is_some();
+        let n = if mirror.is_some() {
+            1
+        } else {
+            let ev_s = script.events.get(next_event).map(|e| e.time_s);
+            run_length(engine.steps(), dt, ev_s, wants_rows.then_some(&rows))
+        };
+        engine.advance_by(n);
+        // The start of the last step run (what its signals show).
+        let t = (engine.steps() - 1) as f64 * dt;
         if let Some(m) = mirror.as_mut() {
             m.after_step(&engine);
         }
         // Signals are assembled only for a consumer that takes them.
-        if rows.take(t) && (csv.is_some() || observe.is_some()) {
+        if rows.take(t) && wants_rows {
             let s = engine.signals();
             if let Some(f) = observe.as_mut() {
                 f(&s);
@@ -267,6 +276,24 @@ pub fn run_observed(
     })
 }
 
+/// How many steps from step `s` can run back to back: no row is due after any but the last
+/// (when rows are taken), no script event is due before any but the first, and they stay
+/// inside one 64-step block (the stop, pace and progress checks come after its last step).
+fn run_length(s: u64, dt: f64, event_s: Option<f64>, rows: Option<&RowClock>) -> u64 {
+    let block_end = (s | 0x3F) + 1;
+    let mut n = 1;
+    while s + n < block_end {
+        let next = s + n;
+        if event_s.is_some_and(|e| e <= next as f64 * dt + 1e-9 * dt)
+            || rows.is_some_and(|r| r.due((next - 1) as f64 * dt))
+        {
+            break;
+        }
+        n += 1;
+    }
+    n
+}
+
 fn draw_progress(t: f64, end: f64, wall: f64) {
     let f = (t / end).clamp(0.0, 1.0);
     let w = 30;
@@ -280,4 +307,28 @@ fn draw_progress(t: f64, end: f64, wall: f64) {
         end,
         t / wall.max(1e-9)
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_of_steps_end_at_rows_events_and_blocks() {
+        let dt = 0.1;
+        // Nothing due: to the end of the 64-step block.
+        assert_eq!(run_length(0, dt, None, None), 64);
+        assert_eq!(run_length(60, dt, None, None), 4);
+        assert_eq!(run_length(63, dt, None, None), 1);
+        // An event at 1.0 s is applied before step 10: steps 3..=9 run, then it.
+        assert_eq!(run_length(3, dt, Some(1.0), None), 7);
+        assert_eq!(run_length(10, dt, Some(2.0), None), 10);
+        // 1 Hz rows: the row of t = 1 s follows step 10.
+        let mut rows = RowClock::new(1.0, dt);
+        assert!(rows.take(0.0));
+        assert_eq!(run_length(1, dt, None, Some(&rows)), 10);
+        assert_eq!(run_length(10, dt, None, Some(&rows)), 1);
+        // The earliest of them wins.
+        assert_eq!(run_length(1, dt, Some(0.5), Some(&rows)), 4);
+    }
 }

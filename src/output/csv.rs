@@ -125,9 +125,14 @@ impl RowClock {
         }
     }
 
+    /// Whether a row is due at `t_s` (without taking it).
+    pub fn due(&self, t_s: f64) -> bool {
+        t_s + self.tol_s >= self.next as f64 * self.every_s
+    }
+
     /// Whether a row is due at `t_s`; if so, the clock moves past it.
     pub fn take(&mut self, t_s: f64) -> bool {
-        if t_s + self.tol_s < self.next as f64 * self.every_s {
+        if !self.due(t_s) {
             return false;
         }
         while self.next as f64 * self.every_s <= t_s + self.tol_s {
