@@ -67,16 +67,17 @@ pub struct Engine {
     /// n·dt ≥ end.
     end_s: f64,
     n_steps: u64,
+    /// Where the cycle and track searches stand (the last instant sampled).
     cycle_hint: usize,
     track_hint: usize,
-    last_sample: CycleSample,
-    last_pose: Pose,
+    /// The instant `signals()` shows and the search positions that find it again (its
+    /// cycle sample and pose are recomputed on request, not copied every step).
     last_t_s: f64,
+    last_hint: (usize, usize),
     /// Kinematics at the end of the last step (at `next_t_s`): the start of the next.
     next_t_s: f64,
     next_k: Kinematics,
-    next_sample: CycleSample,
-    next_pose: Pose,
+    next_hint: (usize, usize),
     pub totals: Totals,
     initial_energy_j: f64,
     /// Step with the AVX2 build of `advance` (the CPU has it).
@@ -113,13 +114,11 @@ impl Engine {
             n_steps: steps_to(end_s, dt_s),
             cycle_hint: 0,
             track_hint: 0,
-            last_sample: CycleSample::default(),
-            last_pose: Pose::default(),
             last_t_s: 0.0,
+            last_hint: (0, 0),
             next_t_s: f64::NAN,
             next_k: Kinematics::default(),
-            next_sample: CycleSample::default(),
-            next_pose: Pose::default(),
+            next_hint: (0, 0),
             totals: Totals {
                 t_cabin_max_c: f64::NEG_INFINITY,
                 ..Default::default()
@@ -153,19 +152,23 @@ impl Engine {
 
     /// Kinematics at `t_s`, sampled forward from the last hints.
     #[inline(always)]
-    fn sample_at(&mut self, t_s: f64) -> (Kinematics, CycleSample, Pose) {
+    fn sample_at(&mut self, t_s: f64) -> Kinematics {
         let s = self.cycle.sample(t_s, self.cycle_hint);
         self.cycle_hint = s.index;
         let pose = self.route.pose(&self.cycle, &s, &mut self.track_hint);
-        let k = Kinematics {
+        Kinematics {
             t_s,
             speed_mps: s.speed_mps,
             accel_mps2: s.accel_mps2,
             a_lat_mps2: pose.a_lat_mps2,
             grade: s.grade,
             yaw_rad: pose.yaw_rad,
-        };
-        (k, s, pose)
+        }
+    }
+
+    /// Cycle sample and pose of the instant `signals()` shows.
+    fn last_kinematics(&self) -> (CycleSample, Pose) {
+        self.kinematics_at(self.last_t_s, &mut self.last_hint.clone())
     }
 
     /// Cycle sample and pose at any instant (pure kinematics: no model state), for consumers
@@ -192,11 +195,11 @@ impl Engine {
     #[inline(always)]
     fn kinematics(&mut self, t_s: f64) -> Kinematics {
         if self.next_t_s != t_s {
-            (self.next_k, self.next_sample, self.next_pose) = self.sample_at(t_s);
+            self.next_k = self.sample_at(t_s);
+            self.next_hint = (self.cycle_hint, self.track_hint);
             self.next_t_s = t_s;
         }
-        self.last_sample = self.next_sample;
-        self.last_pose = self.next_pose;
+        self.last_hint = self.next_hint;
         self.last_t_s = t_s;
         self.next_k
     }
@@ -248,7 +251,8 @@ impl Engine {
         let dt = self.dt_s.min(self.end_s - t);
         let k0 = self.kinematics(t);
         let t1 = ((self.steps + 1) as f64 * self.dt_s).min(self.end_s);
-        (self.next_k, self.next_sample, self.next_pose) = self.sample_at(t1);
+        self.next_k = self.sample_at(t1);
+        self.next_hint = (self.cycle_hint, self.track_hint);
         self.next_t_s = t1;
         self.model.step(dt, &k0, &self.next_k);
         self.steps += 1;
@@ -305,13 +309,13 @@ impl Engine {
     pub fn signals(&self) -> Signals {
         let o = self.model.out();
         let p = self.model.p_pa();
-        let s = &self.last_sample;
+        let (s, pose) = self.last_kinematics();
         Signals {
             time_s: self.last_t_s,
             speed_mps: s.speed_mps,
             accel_mps2: s.accel_mps2,
             distance_m: s.distance_m,
-            pose: self.last_pose,
+            pose,
             rpm: o.rpm,
             gear: o.gear + 1,
             t_cabin_c: o.t_cabin_c,
@@ -326,7 +330,7 @@ impl Engine {
                 .model
                 .cfg
                 .vehicle
-                .wheel_loads_n(s.accel_mps2, self.last_pose.a_lat_mps2),
+                .wheel_loads_n(s.accel_mps2, pose.a_lat_mps2),
             out: o,
         }
     }
@@ -336,7 +340,7 @@ impl Engine {
         let cfg = &self.model.cfg;
         let t = &self.totals;
         let dur = self.time_s();
-        let dist = self.last_sample.distance_m.max(0.0);
+        let dist = self.last_kinematics().0.distance_m.max(0.0);
         let kj = |j: f64| j / 1e3;
         let ice = cfg.vehicle.powertrain == Powertrain::Ice;
         let f = &t.flows;

@@ -84,25 +84,35 @@ impl ConvectionParams {
 
     /// [`h_out`](Self::h_out) with Pr^⅓ given (it is constant for a run).
     pub fn h_out_pr3(&self, air_speed_mps: f64, pr3: f64) -> f64 {
+        self.h_out_with(air_speed_mps, pr3, |re| re.powf(0.8))
+    }
+
+    /// [`h_out_pr3`](Self::h_out_pr3) with Re^0.8 from `pow08` (the step passes a
+    /// warm-started one).
+    #[inline(always)]
+    pub fn h_out_with(&self, air_speed_mps: f64, pr3: f64, pow08: impl FnOnce(f64) -> f64) -> f64 {
         let v = air_speed_mps.abs();
         match self.model {
             ConvectionModel::Constant => self.h_const_w_m2k,
             ConvectionModel::Fayazbakhsh => 0.6 + 6.64 * v.sqrt(),
             ConvectionModel::FlatPlateThesis => self
-                .flat_plate(v, 0.332, pr3)
+                .flat_plate(v, 0.332, pr3, pow08)
                 .max(self.h_floor_thesis_w_m2k),
-            ConvectionModel::FlatPlate => self.flat_plate(v, 0.664, pr3).max(self.h_natural_w_m2k),
+            ConvectionModel::FlatPlate => self
+                .flat_plate(v, 0.664, pr3, pow08)
+                .max(self.h_natural_w_m2k),
         }
     }
 
     /// Nu k / L with laminar coefficient `c_lam` (0.332 local, 0.664 average) below the
     /// transition and the mixed laminar–turbulent average above.
-    fn flat_plate(&self, v: f64, c_lam: f64, pr3: f64) -> f64 {
+    #[inline(always)]
+    fn flat_plate(&self, v: f64, c_lam: f64, pr3: f64, pow08: impl FnOnce(f64) -> f64) -> f64 {
         let re = v * self.length_m / self.nu_m2_s;
         let nu = if re < self.re_crit {
             c_lam * re.sqrt() * pr3
         } else {
-            pr3 * (0.037 * re.powf(0.8) - 871.0)
+            pr3 * (0.037 * pow08(re) - 871.0)
         };
         nu * self.k_air_w_mk / self.length_m
     }

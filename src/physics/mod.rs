@@ -15,3 +15,4 @@ pub mod sun;
 pub mod surface;
 pub mod vehicle;
 pub mod ventilation;
+pub mod warm_pow;

@@ -5,6 +5,7 @@ use super::Derived;
 use crate::config::Config;
 use crate::physics::sun::SunState;
 use crate::physics::surface::N_SURF;
+use crate::physics::warm_pow::WarmPow08;
 
 /// Sun azimuth, altitude and vehicle yaw: what surface irradiance depends on.
 pub(super) type SunKey = (f64, f64, f64);
@@ -83,6 +84,8 @@ impl SunView {
 pub(super) struct HCache {
     entries: [(f64, f64); 2],
     next: usize,
+    /// Re^0.8 from the last step's.
+    pow: WarmPow08,
 }
 
 impl HCache {
@@ -90,6 +93,7 @@ impl HCache {
         HCache {
             entries: [(f64::NAN, 0.0); 2],
             next: 0,
+            pow: WarmPow08::default(),
         }
     }
 
@@ -99,7 +103,8 @@ impl HCache {
         if let Some(&(_, h)) = self.entries.iter().find(|(s, _)| *s == v) {
             return h;
         }
-        let h = cfg.convection.h_out_pr3(v, pr3);
+        let pow = &mut self.pow;
+        let h = cfg.convection.h_out_with(v, pr3, |re| pow.pow08(re));
         self.entries[self.next] = (v, h);
         self.next ^= 1;
         h

@@ -341,6 +341,7 @@ impl Model {
     }
 
     /// Loop commands for this step from the controller (manual settings, or auto PI).
+    #[inline(always)]
     fn commands(&mut self, dt: f64) -> Commands {
         let h = &self.cfg.hvac;
         match self.cfg.control.mode {
