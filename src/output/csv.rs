@@ -1,6 +1,6 @@
 //! The CSV trace: one row per output interval, streamed through a buffer.
 
-use super::fmt::push_fixed;
+use super::fmt::{MAX_LEN, write_fixed};
 use crate::engine::Signals;
 use std::io::Write;
 
@@ -142,10 +142,13 @@ impl RowClock {
     }
 }
 
+/// The longest row: every number at its longest, commas, newline.
+const ROW_MAX: usize = COLUMNS.len() * (MAX_LEN + 1);
+
 /// Streams rows to any writer; memory stays one row.
 pub struct CsvWriter<W: Write> {
     w: W,
-    row: Vec<u8>,
+    row: Box<[u8; ROW_MAX]>,
     pub rows: u64,
 }
 
@@ -156,22 +159,24 @@ impl<W: Write> CsvWriter<W> {
         w.write_all(b"\n")?;
         Ok(CsvWriter {
             w,
-            row: Vec::with_capacity(512),
+            row: Box::new([0; ROW_MAX]),
             rows: 0,
         })
     }
 
     pub fn write(&mut self, s: &Signals) -> std::io::Result<()> {
-        self.row.clear();
+        let row = &mut self.row[..];
+        let mut n = 0;
         for (i, (v, (_, d))) in values(s).iter().zip(COLUMNS.iter()).enumerate() {
             if i > 0 {
-                self.row.push(b',');
+                row[n] = b',';
+                n += 1;
             }
-            push_fixed(&mut self.row, *v, *d);
+            n += write_fixed(&mut row[n..n + MAX_LEN], *v, *d);
         }
-        self.row.push(b'\n');
+        row[n] = b'\n';
         self.rows += 1;
-        self.w.write_all(&self.row)
+        self.w.write_all(&row[..=n])
     }
 
     pub fn flush(&mut self) -> std::io::Result<()> {

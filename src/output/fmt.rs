@@ -1,10 +1,11 @@
-//! Fast fixed-decimal number formatting for traces: integer arithmetic into a stack buffer,
-//! one copy per number, no allocation, identical bytes on every platform.
+//! Fast fixed-decimal number formatting for traces: integer arithmetic written straight into
+//! the row, no allocation, identical bytes on every platform.
 
 const POW10: [f64; 10] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
 
-/// Room for the longest number (19 digits, point, sign).
-const HALF: usize = 32;
+/// Room one number may take: the longest fixed form (19 digits, point, sign) or the
+/// exponent form of a huge value.
+pub const MAX_LEN: usize = 32;
 
 /// "00", "01", … "99": two digits per division.
 const PAIRS: [u8; 200] = {
@@ -33,84 +34,138 @@ fn round_i64(y: f64) -> i64 {
     }
 }
 
-/// Write exactly `digits` low digits of `n` (zero-padded) before `pos`, two at a time, and
-/// drop them from `n`.
+/// Decimal digits of n (at least 1).
 #[inline]
-fn put(buf: &mut [u8; 2 * HALF], n: &mut u64, pos: &mut usize, digits: usize) {
-    let mut left = digits;
+fn digit_count(n: u64) -> usize {
+    match n.checked_ilog10() {
+        Some(l) => l as usize + 1,
+        None => 1,
+    }
+}
+
+/// Write the `count` low digits of `n` (zero-padded) to end just before `end`, two at a
+/// time.
+#[inline]
+fn put_digits(out: &mut [u8], mut n: u64, mut end: usize, count: usize) {
+    let mut left = count;
     while left >= 2 {
-        let d = (*n % 100) as usize;
-        *n /= 100;
-        *pos -= 2;
-        buf[*pos..*pos + 2].copy_from_slice(&PAIRS[2 * d..2 * d + 2]);
+        let d = (n % 100) as usize;
+        n /= 100;
+        end -= 2;
+        out[end..end + 2].copy_from_slice(&PAIRS[2 * d..2 * d + 2]);
         left -= 2;
     }
     if left == 1 {
-        *pos -= 1;
-        buf[*pos] = b'0' + (*n % 10) as u8;
-        *n /= 10;
+        out[end - 1] = b'0' + (n % 10) as u8;
     }
 }
 
-/// Append `v` with `decimals` (0..=9) digits after the point. Non-finite values are written
-/// as `nan`, `inf` or `-inf`; a value that rounds to zero has no sign.
-pub fn push_fixed(out: &mut Vec<u8>, v: f64, decimals: usize) {
-    if !v.is_finite() {
-        out.extend_from_slice(if v.is_nan() {
-            b"nan"
-        } else if v > 0.0 {
-            b"inf"
-        } else {
-            b"-inf"
-        });
-        return;
-    }
+/// The eight decimal digits of n < 10^8 as bytes 0..=9, most significant in the lowest
+/// byte (string order when stored little-endian): four lanes of two digits, then eight of
+/// one, by multiply-and-shift division inside a u64 (no lane overflows into the next).
+#[inline]
+fn eight_digits(n: u32) -> u64 {
+    let (hi, lo) = (n / 10_000, n % 10_000);
+    let x = u64::from(hi) | (u64::from(lo) << 32);
+    // Per 32-bit lane v < 10^4: v / 100 = (v · 5243) >> 19.
+    let h = ((x * 5243) >> 19) & 0x0000_007F_0000_007F;
+    let x = h | ((x - h * 100) << 16);
+    // Per 16-bit lane v < 100: v / 10 = (v · 103) >> 10.
+    let t = ((x * 103) >> 10) & 0x000F_000F_000F_000F;
+    t | ((x - t * 10) << 8)
+}
+
+/// Write `v` with `decimals` (0..=9) digits after the point at the start of `out` (which
+/// has room for [`MAX_LEN`] bytes) and return how many bytes it took. Non-finite values are
+/// written as `nan`, `inf` or `-inf`; a value that rounds to zero has no sign.
+#[inline]
+pub fn write_fixed(out: &mut [u8], v: f64, decimals: usize) -> usize {
+    let out: &mut [u8; MAX_LEN] = (&mut out[..MAX_LEN]).try_into().unwrap();
     let decimals = decimals.min(9);
     let scaled = v * POW10[decimals];
-    if scaled.abs() >= 9.0e18 {
-        // Too large for fixed point: the shortest exact form instead.
-        out.extend_from_slice(format!("{v:e}").as_bytes());
-        return;
+    if !scaled.is_finite() || scaled.abs() >= 9.0e18 {
+        return write_special(out, v);
     }
     let q = round_i64(scaled);
-    // Digits are written backwards from the middle of the buffer, so a fixed-size copy of
-    // 32 bytes from the first digit on (inlined, unlike a variable-length copy) carries them.
-    let mut buf = [0u8; 2 * HALF];
-    let mut pos = HALF;
-    let mut n = q.unsigned_abs();
-    if decimals > 0 {
-        put(&mut buf, &mut n, &mut pos, decimals);
-        pos -= 1;
-        buf[pos] = b'.';
+    let n = q.unsigned_abs();
+    let neg = usize::from(q < 0);
+    out[0] = b'-';
+    if n >= 100_000_000 || decimals > 7 {
+        return neg + write_long(&mut out[neg..], n, decimals);
     }
-    // The integer part: at least one digit, pairs only while two remain (no leading zero).
-    loop {
-        if n >= 10 {
-            put(&mut buf, &mut n, &mut pos, 2);
-        } else {
-            put(&mut buf, &mut n, &mut pos, 1);
-        }
-        if n == 0 {
-            break;
-        }
+    // Up to eight digits: all of them at once, then the leading zeros dropped by a shift
+    // and the point let in by splitting the word (8-byte stores; `out` has the room).
+    let raw = eight_digits(n as u32);
+    let sig = if raw == 0 {
+        0
+    } else {
+        8 - raw.trailing_zeros() as usize / 8
+    };
+    let len = sig.max(decimals + 1); // at least one digit before the point
+    let digits = (raw | 0x3030_3030_3030_3030) >> (8 * (8 - len));
+    let at = neg;
+    if decimals == 0 {
+        out[at..at + 8].copy_from_slice(&digits.to_le_bytes());
+        return at + len;
     }
-    if q < 0 {
-        pos -= 1;
-        buf[pos] = b'-';
-    }
-    let start = out.len();
-    out.extend_from_slice(&buf[pos..pos + HALF]);
-    out.truncate(start + HALF - pos);
+    let int = len - decimals;
+    out[at..at + 8].copy_from_slice(&digits.to_le_bytes());
+    out[at + int] = b'.';
+    out[at + int + 1..at + int + 9].copy_from_slice(&(digits >> (8 * int)).to_le_bytes());
+    at + len + 1
 }
+
+/// NaN, infinities and values too large for fixed point (the shortest exact form).
+#[cold]
+fn write_special(out: &mut [u8; MAX_LEN], v: f64) -> usize {
+    let s = if v.is_nan() {
+        "nan".to_string()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.to_string()
+    } else {
+        format!("{v:e}")
+    };
+    out[..s.len()].copy_from_slice(s.as_bytes());
+    s.len()
+}
+
+/// The digits of n with `decimals` after the point, two at a time (nine or more digits).
+#[cold]
+fn write_long(out: &mut [u8], n: u64, decimals: usize) -> usize {
+    let digits = digit_count(n).max(decimals + 1);
+    let len = digits + usize::from(decimals > 0);
+    if decimals > 0 {
+        let scale = POW10_U64[decimals];
+        put_digits(out, n % scale, len, decimals);
+        out[len - decimals - 1] = b'.';
+        put_digits(out, n / scale, len - decimals - 1, digits - decimals);
+    } else {
+        put_digits(out, n, len, digits);
+    }
+    len
+}
+
+const POW10_U64: [u64; 10] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+];
 
 #[cfg(test)]
 mod tests {
-    use super::push_fixed;
+    use super::{MAX_LEN, write_fixed};
 
     fn f(v: f64, d: usize) -> String {
-        let mut o = Vec::new();
-        push_fixed(&mut o, v, d);
-        String::from_utf8(o).unwrap()
+        let mut o = [0u8; MAX_LEN];
+        let n = write_fixed(&mut o, v, d);
+        String::from_utf8(o[..n].to_vec()).unwrap()
     }
 
     #[test]
