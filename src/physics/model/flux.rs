@@ -397,32 +397,32 @@ pub(super) fn eval(
     let co2_boundary = m_out * d.c_amb - m_out * c_co2 + d.co2_kg_s;
 
     let q_tot = d.q_met_w + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven + q_hvac;
-    dst.flows = [
-        d.q_met_w,
-        q_dir,
-        q_dif,
-        q_ref,
-        q_amb,
-        q_exh,
-        q_eng,
-        q_ven,
-        q_hvac,
-        q_tot,
-        q_evap,
-        p_comp,
-        p_blower,
-        q_heater,
-        p_heater_elec,
-        cond,
-        fuel,
-        p_hvac_bat,
-        p_drive_bat,
-        p_wheel.max(0.0),
-        boundary,
-        water_boundary,
-        co2_boundary,
-        q_out_sum.abs() + sol.abs_sum_w + q_in_sum.abs() + q_air.abs(),
-    ];
+    // Element by element into place (an array literal is built on the stack, then copied).
+    let f = &mut dst.flows;
+    f[flow::Q_MET] = d.q_met_w;
+    f[flow::Q_DIR] = q_dir;
+    f[flow::Q_DIF] = q_dif;
+    f[flow::Q_REF] = q_ref;
+    f[flow::Q_AMB] = q_amb;
+    f[flow::Q_EXH] = q_exh;
+    f[flow::Q_ENG] = q_eng;
+    f[flow::Q_VEN] = q_ven;
+    f[flow::Q_HVAC] = q_hvac;
+    f[flow::Q_TOT] = q_tot;
+    f[flow::EVAP] = q_evap;
+    f[flow::COMPRESSOR] = p_comp;
+    f[flow::BLOWER] = p_blower;
+    f[flow::HEATER] = q_heater;
+    f[flow::HEATER_ELEC] = p_heater_elec;
+    f[flow::CONDENSATE] = cond;
+    f[flow::FUEL_HVAC] = fuel;
+    f[flow::HVAC_BATTERY] = p_hvac_bat;
+    f[flow::DRIVE_BATTERY] = p_drive_bat;
+    f[flow::WHEEL_POS] = p_wheel.max(0.0);
+    f[flow::BOUND_ENERGY] = boundary;
+    f[flow::BOUND_WATER] = water_boundary;
+    f[flow::BOUND_CO2] = co2_boundary;
+    f[flow::THROUGHPUT] = q_out_sum.abs() + sol.abs_sum_w + q_in_sum.abs() + q_air.abs();
     dst.shown = Shown {
         t_cabin_c: t_c,
         w_cabin,
