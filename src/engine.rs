@@ -6,7 +6,7 @@ use crate::cycle::route::{Pose, Route};
 use crate::cycle::{Cycle, CycleSample};
 use crate::physics::control::ControlMode;
 use crate::physics::economy;
-use crate::physics::model::{Flows, Kinematics, Model, StepOut, flow};
+use crate::physics::model::{Kinematics, Model, StepOut, flow};
 use crate::physics::psychro;
 use crate::physics::vehicle::Powertrain;
 use crate::settings::Setting;
@@ -39,8 +39,6 @@ pub struct Signals {
 /// Running totals over the run, J and kg unless named otherwise.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Totals {
-    /// Every integrated flow (`model::flow::*`) times time: J, kg.
-    pub flows: Flows,
     pub residual_energy_j: f64,
     pub residual_energy_max_j: f64,
     pub residual_water_kg: f64,
@@ -279,9 +277,6 @@ fn steps_to(end_s: f64, dt_s: f64) -> u64 {
 
 #[inline(always)]
 fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setpoint_c: f64) {
-    for (acc, f) in tot.flows.iter_mut().zip(&m.applied) {
-        *acc += f * dt;
-    }
     let [r_e, r_w, r_c] = m.residuals;
     tot.residual_energy_j += r_e;
     tot.residual_energy_max_j = tot.residual_energy_max_j.max(r_e.abs());
@@ -343,7 +338,7 @@ impl Engine {
         let dist = self.last_kinematics().0.distance_m.max(0.0);
         let kj = |j: f64| j / 1e3;
         let ice = cfg.vehicle.powertrain == Powertrain::Ice;
-        let f = &t.flows;
+        let f = &self.model.integrated;
         let fuel_l = f[flow::FUEL_HVAC] / cfg.engine.fuel_density_kg_l;
         let stored_change = self.model.stored_energy_j() - self.initial_energy_j;
         let sig = self.signals();
@@ -510,6 +505,7 @@ mod tests {
                     wide.time_s()
                 );
                 assert_eq!(wide.totals, base.totals, "{name} at {} s", wide.time_s());
+                assert_eq!(wide.model.integrated, base.model.integrated, "{name}");
             }
             assert!(base.finished());
         }
@@ -530,6 +526,7 @@ mod tests {
             assert_eq!(one.steps(), run.steps());
             assert_eq!(one.signals(), run.signals());
             assert_eq!(one.totals, run.totals);
+            assert_eq!(one.model.integrated, run.model.integrated);
         }
         assert_eq!(run.steps(), steps_to(run.end_s(), run.dt_s()));
     }

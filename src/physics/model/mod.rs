@@ -131,8 +131,8 @@ pub struct Model {
     pub cfg: Config,
     d: Derived,
     pub state: State,
-    /// The flows the last step applied (what totals integrate), W and kg/s.
-    pub applied: Flows,
+    /// Every flow integrated over the run so far (as the steps applied them), J and kg.
+    pub integrated: Flows,
     /// The last step's conservation residuals: J, kg water, kg CO₂.
     pub residuals: [f64; 3],
     /// Stored energy after the last step, J.
@@ -255,7 +255,7 @@ impl Model {
             cfg,
             d,
             state,
-            applied: [0.0; flow::NF],
+            integrated: [0.0; flow::NF],
             residuals: [0.0; 3],
             stored_j: 0.0,
             evals: [Eval::default(), Eval::default()],
@@ -454,9 +454,16 @@ impl Model {
         for ((xi, r1), r0) in self.state.x.iter_mut().zip(&e1.rates).zip(&e0.rates) {
             *xi += ad * r1 + bd * r0;
         }
-        for ((f, f1), f0) in self.applied.iter_mut().zip(&e1.flows).zip(&e0.flows) {
-            *f = a * f1 + b * f0;
+        for ((f, f1), f0) in self.integrated.iter_mut().zip(&e1.flows).zip(&e0.flows) {
+            *f += ad * f1 + bd * f0;
         }
+        // What crossed the boundary in this step, J and kg.
+        let bound = |i: usize| ad * e1.flows[i] + bd * e0.flows[i];
+        let bound = [
+            bound(flow::BOUND_ENERGY),
+            bound(flow::BOUND_WATER),
+            bound(flow::BOUND_CO2),
+        ];
         self.cur ^= 1;
         let s = &mut self.state;
 
@@ -477,11 +484,10 @@ impl Model {
         // Conservation: what the stores gained against the boundary flows, summed
         // independently of the updates.
         let stored = stored_energy(d, s);
-        let f = &self.applied;
         self.residuals = [
-            (stored - e_before) - f[flow::BOUND_ENERGY] * dt,
-            d.m_da_kg * (s.w_cabin() - w_before) - f[flow::BOUND_WATER] * dt,
-            d.m_da_kg * (s.c_co2() - c_before) - f[flow::BOUND_CO2] * dt,
+            (stored - e_before) - bound[0],
+            d.m_da_kg * (s.w_cabin() - w_before) - bound[1],
+            d.m_da_kg * (s.c_co2() - c_before) - bound[2],
         ];
         self.stored_j = stored;
     }
