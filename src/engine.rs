@@ -294,6 +294,8 @@ fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setp
 impl Engine {
     /// Apply a live setting between steps.
     pub fn apply(&mut self, s: &Setting) -> Result<(), String> {
+        // What is shown stays what the last step started from, under its settings.
+        self.model.freeze_out();
         s.apply(&mut self.model.cfg)?;
         self.model.refresh();
         Ok(())

@@ -48,9 +48,9 @@ fn cabin_relaxes_to_ambient_without_sources() {
         s.t_cabin_final_c
     );
     let w_amb = psychro::w_from_rh(30.0, 0.5, psychro::P_STD_PA);
-    assert!((e.model.state.w_cabin() - w_amb).abs() < 1e-9);
+    assert!((e.model.state().w_cabin() - w_amb).abs() < 1e-9);
     assert!((s.co2_final_ppm - 400.0).abs() < 1e-6);
-    for t in e.model.state.t_surf_c() {
+    for t in e.model.state().t_surf_c() {
         assert!((t - 30.0).abs() < 0.01);
     }
 }
@@ -220,7 +220,7 @@ fn conservation_on_long_runs() {
             "{pt}: {} J",
             t.residual_energy_max_j
         );
-        let water_stored = e.model.cabin_dry_air_kg() * e.model.state.w_cabin();
+        let water_stored = e.model.cabin_dry_air_kg() * e.model.state().w_cabin();
         assert!(
             t.residual_water_kg.abs() < 1e-12 * water_stored * 1e3,
             "{pt}: {}",
@@ -251,8 +251,8 @@ fn loads_sum_to_the_cabin_energy_change() {
     let e0 = Engine::new(cfg.clone(), cycle::load("us06", Path::new(".")).unwrap()).unwrap();
     let cabin_energy = |e: &Engine| {
         let m = &e.model;
-        m.cabin_dry_air_kg() * m.state.h_cabin_j_kg()
-            + m.cfg.cabin.interior_mass_kg * m.cfg.cabin.interior_cp_j_kgk * m.state.t_mass_c()
+        m.cabin_dry_air_kg() * m.state().h_cabin_j_kg()
+            + m.cfg.cabin.interior_mass_kg * m.cfg.cabin.interior_cp_j_kgk * m.state().t_mass_c()
     };
     let before = cabin_energy(&e0);
     let e = run(cfg, cycle::load("us06", Path::new(".")).unwrap());

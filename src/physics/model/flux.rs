@@ -9,7 +9,6 @@ use super::state::{self as x, NX, State};
 use super::{Derived, Kinematics, StepOut};
 use crate::config::Config;
 use crate::physics::control;
-use crate::physics::control::Commands;
 use crate::physics::economy;
 use crate::physics::hvac::{self, Air};
 use crate::physics::powertrain::{t_engine_c, t_exhaust_c};
@@ -123,19 +122,20 @@ pub(super) struct Shown {
     pub(super) rpm: f64,
 }
 
-/// One evaluation of every flux at a state.
+/// One evaluation of every flux at a state: what the integrator and the totals use.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Eval {
     pub(super) rates: [f64; NX],
     pub(super) flows: Flows,
-    pub(super) shown: Shown,
+    /// Cabin temperature of the state evaluated at, °C.
+    pub(super) t_cabin_c: f64,
 }
 
 impl Eval {
     /// The consumer's record of this evaluation, with the stored energy after its step.
-    pub(super) fn step_out(&self, stored_energy_j: f64) -> StepOut {
+    pub(super) fn step_out(&self, s: &Shown, stored_energy_j: f64) -> StepOut {
         use flow::*;
-        let (f, s) = (&self.flows, &self.shown);
+        let f = &self.flows;
         StepOut {
             t_cabin_c: s.t_cabin_c,
             w_cabin: s.w_cabin,
@@ -183,19 +183,21 @@ impl Eval {
     }
 }
 
-/// Every flux at state `s` under kinematics `k`, with the step's discrete inputs held.
+/// Every flux at state `s` under kinematics `k`, with the step's discrete inputs held (the
+/// AC switch `ac_cmd`). With `SHOW`, also what only a consumer shows, into `shown`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(super) fn eval(
+pub(super) fn eval<const SHOW: bool>(
     cfg: &Config,
     d: &Derived,
     s: &State,
     k: &Kinematics,
-    cmd: &Commands,
+    ac_cmd: bool,
     ideal: bool,
     sol: &Solar,
     h_o: f64,
     dst: &mut Eval,
+    shown: &mut Shown,
 ) {
     let inv_h_o = 1.0 / h_o;
     let xs = &s.x;
@@ -269,7 +271,7 @@ pub(super) fn eval(
     let r = s.recirc_frac;
     let p_blower = cfg.hvac.blower_power_w(m);
     let (mut q_evap, mut cond, mut q_heater) = (0.0, 0.0, 0.0);
-    let mut ac_on = cmd.ac;
+    let mut ac_on = ac_cmd;
     // What reaches the evaporator: the intake mix, warmed by the blower motor.
     let blown = if m > 0.0 {
         let mix = cabin_air.mix(amb, 1.0 - r);
@@ -300,7 +302,7 @@ pub(super) fn eval(
         q_heater = q_ideal.max(0.0);
         ac_on = q_ideal < 0.0;
     } else if m > 0.0 {
-        if cmd.ac {
+        if ac_cmd {
             let ev = hvac::evaporator(
                 m,
                 blown,
@@ -423,7 +425,11 @@ pub(super) fn eval(
     f[flow::BOUND_WATER] = water_boundary;
     f[flow::BOUND_CO2] = co2_boundary;
     f[flow::THROUGHPUT] = q_out_sum.abs() + sol.abs_sum_w + q_in_sum.abs() + q_air.abs();
-    dst.shown = Shown {
+    dst.t_cabin_c = t_c;
+    if !SHOW {
+        return;
+    }
+    *shown = Shown {
         t_cabin_c: t_c,
         w_cabin,
         c_co2,

@@ -15,7 +15,7 @@ use super::sun::{SunDay, SunState};
 use super::surface::{FACINGS, N_SURF, SurfaceConst};
 use super::vehicle::Powertrain;
 use crate::config::{Config, Integrator};
-use flux::{Eval, eval, irradiance};
+use flux::{Eval, Shown, eval, irradiance};
 pub use flux::{Flows, flow};
 use memo::{HCache, Solar, SunKey, SunView};
 pub use state::State;
@@ -125,12 +125,29 @@ pub(super) struct Derived {
     pub(super) h_cond: f64,
 }
 
+/// What the last step started from besides its state: enough to evaluate it again.
+#[derive(Debug, Clone, Copy)]
+struct StepStart {
+    k: Kinematics,
+    ac: bool,
+    h_o: f64,
+}
+
 /// The model: parameters, derived constants and state.
 #[derive(Debug, Clone)]
 pub struct Model {
     pub cfg: Config,
     d: Derived,
-    pub state: State,
+    /// The state now and at the start of the last step (what consumers see).
+    state: State,
+    prev: State,
+    /// The last step's inputs besides its state (`None` before the first step).
+    start: Option<StepStart>,
+    /// The auto controller's integrator.
+    pi: Pi,
+    /// The sun, refreshed every `SUN_REFRESH_S` simulated seconds.
+    sun: SunState,
+    sun_t_s: f64,
     /// Every flow integrated over the run so far (as the steps applied them), J and kg.
     pub integrated: Flows,
     /// The last step's conservation residuals: J, kg water, kg CO₂.
@@ -142,7 +159,8 @@ pub struct Model {
     cur: usize,
     have_prev: bool,
     prev_dt: f64,
-    /// Set by `show`: what consumers see instead of the last step's first evaluation.
+    /// What consumers see instead of the last step's start, when set (by `show_current`,
+    /// or frozen before a setting changes).
     shown: Option<StepOut>,
     /// Lag factors for the current dt: blower, blend, flap, body.
     lag_dt: f64,
@@ -247,14 +265,16 @@ impl Model {
             gear: 0,
             pitch_deg: 0.0,
             roll_deg: 0.0,
-            pi: Pi::default(),
-            sun: SunState::default(),
-            sun_t_s: f64::NEG_INFINITY,
         };
         let mut m = Model {
             cfg,
             d,
             state,
+            prev: state,
+            start: None,
+            pi: Pi::default(),
+            sun: SunState::default(),
+            sun_t_s: f64::NEG_INFINITY,
             integrated: [0.0; flow::NF],
             residuals: [0.0; 3],
             stored_j: 0.0,
@@ -270,14 +290,16 @@ impl Model {
         };
         // Actuators start where the controls are (the engine was not just switched on).
         let c = m.commands(0.0);
-        m.state.fan_kg_s = c.fan_kg_s;
-        m.state.blend = c.blend;
-        m.state.recirc_frac = if c.recirc {
+        let s = &mut m.state;
+        s.fan_kg_s = c.fan_kg_s;
+        s.blend = c.blend;
+        s.recirc_frac = if c.recirc {
             m.cfg.hvac.recirc_fraction
         } else {
             0.0
         };
-        m.state.pi = Pi::default();
+        m.prev = m.state;
+        m.pi = Pi::default();
         m.stored_j = m.stored_energy_j();
         m
     }
@@ -286,14 +308,19 @@ impl Model {
     pub fn refresh(&mut self) {
         let t0 = self.cfg.cabin.t_init_c.unwrap_or(self.cfg.ambient.t_c);
         self.d = derive(&self.cfg, self.d.m_da_kg, t0);
-        self.state.sun_t_s = f64::NEG_INFINITY;
+        self.sun_t_s = f64::NEG_INFINITY;
         self.h_cache = HCache::new();
         self.solar_memo = None;
         self.have_prev = false;
     }
 
+    /// The state now.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
     pub fn t_cabin_c(&self) -> f64 {
-        self.state.t_cabin_c()
+        self.state().t_cabin_c()
     }
     pub fn p_pa(&self) -> f64 {
         self.d.p_pa
@@ -305,39 +332,64 @@ impl Model {
         self.d.m_da_kg
     }
     pub fn co2_ppm(&self) -> f64 {
-        psychro::co2_ppm_from_ratio(self.state.c_co2())
+        psychro::co2_ppm_from_ratio(self.state().c_co2())
     }
     /// Heat capacity the ideal controller pulls down: cabin air plus interior mass, J/K.
     pub fn cabin_capacity_j_k(&self) -> f64 {
-        self.d.m_da_kg * cp_moist(self.state.w_cabin()) + self.d.c_mass_j_k
+        self.d.m_da_kg * cp_moist(self.state().w_cabin()) + self.d.c_mass_j_k
     }
 
     /// Energy stored in cabin air, interior mass and body surfaces, J (0 °C, dry-air datum).
     pub fn stored_energy_j(&self) -> f64 {
-        stored_energy(&self.d, &self.state)
+        stored_energy(&self.d, self.state())
     }
 
-    /// What consumers see: the flows at the state the last step started from (assembled on
-    /// request; the step itself keeps only flat records).
+    /// What consumers see: the flows at the state the last step started from, evaluated
+    /// again on request (the step itself keeps only what integrating needs).
     pub fn out(&self) -> StepOut {
-        match self.shown {
-            Some(o) => o,
-            None => self.evals[self.cur ^ 1].step_out(self.stored_j),
+        if let Some(o) = self.shown {
+            return o;
         }
+        let (Some(st), Some((_, sol))) = (&self.start, &self.solar_memo) else {
+            // Not reached: the engine shows the current state before the first step.
+            return StepOut::default();
+        };
+        let (mut e, mut shown) = (Eval::default(), Shown::default());
+        eval::<true>(
+            &self.cfg,
+            &self.d,
+            &self.prev,
+            &st.k,
+            st.ac,
+            self.cfg.control.mode == ControlMode::Ideal,
+            sol,
+            st.h_o,
+            &mut e,
+            &mut shown,
+        );
+        e.step_out(&shown, self.stored_j)
+    }
+
+    /// Keep what consumers see through a change of settings (`out` evaluates with the
+    /// settings of the moment): call before `cfg` changes.
+    pub fn freeze_out(&mut self) {
+        self.shown = Some(self.out());
     }
 
     /// Cabin temperature at the start of the last step, °C.
     pub fn out_t_cabin_c(&self) -> f64 {
-        self.evals[self.cur ^ 1].shown.t_cabin_c
+        self.evals[self.cur ^ 1].t_cabin_c
     }
 
     /// Show the flows at the current state without stepping (before the first step and
-    /// after the last): one evaluation on a copy.
+    /// after the last): one step on a copy, seen from its start.
     pub fn show_current(&mut self, dt: f64, k: &Kinematics) {
         let mut probe = self.clone();
-        probe.cur = 0;
+        probe.shown = None;
         probe.step(dt, k, k);
-        self.shown = Some(probe.evals[0].step_out(self.stored_j));
+        let mut o = probe.out();
+        o.stored_energy_j = self.stored_j;
+        self.shown = Some(o);
     }
 
     /// Loop commands for this step from the controller (manual settings, or auto PI).
@@ -353,7 +405,7 @@ impl Model {
             },
             ControlMode::Auto => {
                 let t_c = self.t_cabin_c();
-                let demand = self.state.pi.demand(&self.cfg.control, t_c, dt);
+                let demand = self.pi.demand(&self.cfg.control, t_c, dt);
                 control::auto_commands(&self.cfg.control, demand, self.d.amb.t_c, h.recirc)
             }
         }
@@ -364,12 +416,11 @@ impl Model {
     fn refresh_solar(&mut self, t_s: f64, yaw_rad: f64) {
         // The sun moves 0.04° in 10 s (surface irradiance by well under 0.1 %): refresh
         // it every 10 simulated seconds.
-        let s = &mut self.state;
-        if t_s - s.sun_t_s >= SUN_REFRESH_S || t_s < s.sun_t_s {
-            s.sun = self.d.sun_day.at_run_time(t_s);
-            s.sun_t_s = t_s;
+        if t_s - self.sun_t_s >= SUN_REFRESH_S || t_s < self.sun_t_s {
+            self.sun = self.d.sun_day.at_run_time(t_s);
+            self.sun_t_s = t_s;
         }
-        let sun = s.sun;
+        let sun = self.sun;
         let key = (sun.azimuth_rad, sun.altitude_rad, yaw_rad);
         if !matches!(&self.solar_memo, Some((k, _)) if *k == key) {
             let view = SunView::new(&sun, yaw_rad);
@@ -401,7 +452,8 @@ impl Model {
         let e_before = self.stored_j;
         self.refresh_solar(k0.t_s, k0.yaw_rad);
         self.state.gear = self.cfg.vehicle.shift(self.state.gear, k0.speed_mps);
-        let (w_before, c_before) = (self.state.w_cabin(), self.state.c_co2());
+        let now = &self.state;
+        let (w_before, c_before) = (now.w_cabin(), now.c_co2());
         let d = &self.d;
         let cfg = &self.cfg;
         // Borrowed, not copied: the memo is only refreshed above.
@@ -410,16 +462,19 @@ impl Model {
         };
         let h0 = self.h_cache.get(cfg, d.pr3, k0.speed_mps);
         let cur = self.cur;
-        eval(
+        // What only consumers show is not kept: `out` evaluates the start again.
+        let mut unused = Shown::default();
+        eval::<false>(
             cfg,
             d,
-            &self.state,
+            now,
             k0,
-            &cmd,
+            cmd.ac,
             ideal,
             sol,
             h0,
             &mut self.evals[cur],
+            &mut unused,
         );
         // Weights of this evaluation and of the other slot (the last step's, or Heun's
         // second stage).
@@ -432,11 +487,11 @@ impl Model {
                 } else {
                     (&y[0], &mut x[0])
                 };
-                let mut pred = self.state.clone();
+                let mut pred = *now;
                 for (p, r) in pred.x.iter_mut().zip(&e1.rates) {
                     *p += r * dt;
                 }
-                eval(cfg, d, &pred, k1, &cmd, ideal, sol, h1, e2);
+                eval::<false>(cfg, d, &pred, k1, cmd.ac, ideal, sol, h1, e2, &mut unused);
                 self.have_prev = false;
                 (0.5, 0.5)
             }
@@ -451,9 +506,25 @@ impl Model {
         };
         let (e1, e0) = (&self.evals[cur], &self.evals[cur ^ 1]);
         let (ad, bd) = (a * dt, b * dt);
-        for ((xi, r1), r0) in self.state.x.iter_mut().zip(&e1.rates).zip(&e0.rates) {
-            *xi += ad * r1 + bd * r0;
+        // The start of this step is kept for consumers (`prev`) as the state moves on.
+        let (next, start) = (&mut self.state, &mut self.prev);
+        for (((x, x0), r1), r0) in next
+            .x
+            .iter_mut()
+            .zip(&mut start.x)
+            .zip(&e1.rates)
+            .zip(&e0.rates)
+        {
+            *x0 = *x;
+            *x += ad * r1 + bd * r0;
         }
+        start.fan_kg_s = next.fan_kg_s;
+        start.recirc_frac = next.recirc_frac;
+        start.blend = next.blend;
+        start.gear = next.gear;
+        start.pitch_deg = next.pitch_deg;
+        start.roll_deg = next.roll_deg;
+        let now = &*start;
         for ((f, f1), f0) in self.integrated.iter_mut().zip(&e1.flows).zip(&e0.flows) {
             *f += ad * f1 + bd * f0;
         }
@@ -465,21 +536,27 @@ impl Model {
             bound(flow::BOUND_CO2),
         ];
         self.cur ^= 1;
-        let s = &mut self.state;
 
         // Actuators and body attitude follow their targets.
         let [lb, lbl, lf, lbody] = self.lag;
-        s.fan_kg_s += (cmd.fan_kg_s - s.fan_kg_s) * lb;
-        s.blend += (cmd.blend - s.blend) * lbl;
+        next.fan_kg_s = now.fan_kg_s + (cmd.fan_kg_s - now.fan_kg_s) * lb;
+        next.blend = now.blend + (cmd.blend - now.blend) * lbl;
         let r_target = if cmd.recirc {
             cfg.hvac.recirc_fraction
         } else {
             0.0
         };
-        s.recirc_frac += (r_target - s.recirc_frac) * lf;
+        next.recirc_frac = now.recirc_frac + (r_target - now.recirc_frac) * lf;
         let v = &cfg.vehicle;
-        s.pitch_deg += (v.pitch_deg_per_mps2 * k0.accel_mps2 - s.pitch_deg) * lbody;
-        s.roll_deg += (v.roll_deg_per_mps2 * k0.a_lat_mps2 - s.roll_deg) * lbody;
+        next.pitch_deg =
+            now.pitch_deg + (v.pitch_deg_per_mps2 * k0.accel_mps2 - now.pitch_deg) * lbody;
+        next.roll_deg = now.roll_deg + (v.roll_deg_per_mps2 * k0.a_lat_mps2 - now.roll_deg) * lbody;
+        self.start = Some(StepStart {
+            k: *k0,
+            ac: cmd.ac,
+            h_o: h0,
+        });
+        let s = &self.state;
 
         // Conservation: what the stores gained against the boundary flows, summed
         // independently of the updates.

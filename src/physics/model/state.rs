@@ -1,9 +1,7 @@
 //! The model's state: the continuous part as one vector (integrated as a whole), the
 //! discrete and lagged parts by name.
 
-use crate::physics::control::Pi;
 use crate::physics::psychro::t_from_h;
-use crate::physics::sun::SunState;
 use crate::physics::surface::N_SURF;
 
 /// Cabin air enthalpy, J per kg dry air.
@@ -24,8 +22,8 @@ pub const T_COOLANT: usize = T_SOL + 3 * N_SURF;
 /// Length of the continuous state.
 pub const NX: usize = T_COOLANT + 1;
 
-/// The model's state.
-#[derive(Debug, Clone, PartialEq)]
+/// The model's state (the controller's integrator and the sun are kept by the model).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
     /// The continuous state, indexed by the constants of this module.
     pub x: [f64; NX],
@@ -36,10 +34,6 @@ pub struct State {
     pub gear: usize,
     pub pitch_deg: f64,
     pub roll_deg: f64,
-    pub pi: Pi,
-    /// The sun, refreshed every `SUN_REFRESH_S` simulated seconds.
-    pub(super) sun: SunState,
-    pub(super) sun_t_s: f64,
 }
 
 impl State {
