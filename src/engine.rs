@@ -3,7 +3,7 @@
 
 use crate::config::Config;
 use crate::cycle::route::{Pose, Route};
-use crate::cycle::{Cycle, CycleSample};
+use crate::cycle::{Cycle, CycleSample, Segment};
 use crate::physics::control::ControlMode;
 use crate::physics::economy;
 use crate::physics::model::{Kinematics, Model, StepOut, flow};
@@ -66,7 +66,7 @@ pub struct Engine {
     end_s: f64,
     n_steps: u64,
     /// Where the cycle and track searches stand (the last instant sampled).
-    cycle_hint: usize,
+    segment: Segment,
     track_hint: usize,
     /// The instant `signals()` shows and the search positions that find it again (its
     /// cycle sample and pose are recomputed on request, not copied every step).
@@ -110,7 +110,7 @@ impl Engine {
             steps: 0,
             end_s,
             n_steps: steps_to(end_s, dt_s),
-            cycle_hint: 0,
+            segment: Segment::default(),
             track_hint: 0,
             last_t_s: 0.0,
             last_hint: (0, 0),
@@ -151,16 +151,22 @@ impl Engine {
     /// Kinematics at `t_s`, sampled forward from the last hints.
     #[inline(always)]
     fn sample_at(&mut self, t_s: f64) -> Kinematics {
-        let s = self.cycle.sample(t_s, self.cycle_hint);
-        self.cycle_hint = s.index;
-        let pose = self.route.pose(&self.cycle, &s, &mut self.track_hint);
+        let s = self.cycle.sample_in(t_s, &mut self.segment);
+        // On a straight road the step needs only the heading (the position is for display).
+        let (yaw_rad, a_lat_mps2) = match self.route.straight_yaw() {
+            Some(yaw) => (yaw, 0.0),
+            None => {
+                let pose = self.route.pose(&self.cycle, &s, &mut self.track_hint);
+                (pose.yaw_rad, pose.a_lat_mps2)
+            }
+        };
         Kinematics {
             t_s,
             speed_mps: s.speed_mps,
             accel_mps2: s.accel_mps2,
-            a_lat_mps2: pose.a_lat_mps2,
+            a_lat_mps2,
             grade: s.grade,
-            yaw_rad: pose.yaw_rad,
+            yaw_rad,
         }
     }
 
@@ -194,7 +200,7 @@ impl Engine {
     fn kinematics(&mut self, t_s: f64) -> Kinematics {
         if self.next_t_s != t_s {
             self.next_k = self.sample_at(t_s);
-            self.next_hint = (self.cycle_hint, self.track_hint);
+            self.next_hint = (self.segment.index(), self.track_hint);
             self.next_t_s = t_s;
         }
         self.last_hint = self.next_hint;
@@ -250,7 +256,7 @@ impl Engine {
         let k0 = self.kinematics(t);
         let t1 = ((self.steps + 1) as f64 * self.dt_s).min(self.end_s);
         self.next_k = self.sample_at(t1);
-        self.next_hint = (self.cycle_hint, self.track_hint);
+        self.next_hint = (self.segment.index(), self.track_hint);
         self.next_t_s = t1;
         self.model.step(dt, &k0, &self.next_k);
         self.steps += 1;

@@ -30,6 +30,47 @@ pub struct Cycle {
     pub laps: usize,
 }
 
+/// A segment of the cycle remembered between samples (`Cycle::sample_in`); the default
+/// holds none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// Start of the segment's lap, s, and the distance before it, m.
+    lap_t0_s: f64,
+    lap_d_m: f64,
+    /// The segment's span within a pass, s (empty when none is held).
+    lo_s: f64,
+    hi_s: f64,
+    v0_mps: f64,
+    a_mps2: f64,
+    d0_m: f64,
+    grade: f64,
+    /// The segment's index: where a search starts.
+    index: usize,
+}
+
+impl Segment {
+    /// Index of the segment last sampled.
+    pub fn index(&self) -> usize {
+        self.index
+    }
+}
+
+impl Default for Segment {
+    fn default() -> Self {
+        Segment {
+            lap_t0_s: 0.0,
+            lap_d_m: 0.0,
+            lo_s: f64::INFINITY,
+            hi_s: f64::NEG_INFINITY,
+            v0_mps: 0.0,
+            a_mps2: 0.0,
+            d0_m: 0.0,
+            grade: 0.0,
+            index: 0,
+        }
+    }
+}
+
 /// Where the cycle is at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CycleSample {
@@ -127,6 +168,65 @@ impl Cycle {
             return s;
         }
         self.sample_pass(t_s, hint)
+    }
+
+    /// [`sample`](Self::sample) for a caller stepping forward that keeps `seg`: inside the
+    /// segment found last, the sample is a few multiplies (no search, no lap division), with
+    /// exactly `sample`'s numbers. First and last segments of a pass always take the full
+    /// path, so the lap found by division cannot differ near a lap's ends.
+    #[inline(always)]
+    pub fn sample_in(&self, t_s: f64, seg: &mut Segment) -> CycleSample {
+        let tp = t_s - seg.lap_t0_s;
+        if tp >= seg.lo_s && tp < seg.hi_s {
+            let tau = tp - seg.lo_s;
+            return CycleSample {
+                speed_mps: seg.v0_mps + seg.a_mps2 * tau,
+                accel_mps2: seg.a_mps2,
+                distance_m: (seg.d0_m + seg.v0_mps * tau + 0.5 * seg.a_mps2 * tau * tau)
+                    + seg.lap_d_m,
+                grade: seg.grade,
+                index: seg.index,
+                pass_t_s: tp,
+            };
+        }
+        let s = self.sample(t_s, seg.index);
+        *seg = self.segment_of(t_s, &s);
+        s
+    }
+
+    /// The segment a sample at `t_s` fell in, as `sample_in` keeps it.
+    fn segment_of(&self, t_s: f64, s: &CycleSample) -> Segment {
+        let (n, i) = (self.time_s.len(), s.index);
+        if i == 0 || i + 2 >= n {
+            return Segment {
+                index: i,
+                ..Segment::default()
+            };
+        }
+        // The lap exactly as `sample` finds it.
+        let pass = self.pass_s();
+        let k = if self.laps > 1 && t_s >= pass {
+            ((t_s / pass) as usize).min(self.laps - 1)
+        } else {
+            0
+        };
+        let (t0, t1) = (self.time_s[i], self.time_s[i + 1]);
+        let (v0, v1) = (self.speed_mps[i], self.speed_mps[i + 1]);
+        Segment {
+            lap_t0_s: k as f64 * pass,
+            lap_d_m: k as f64 * self.distance_m[n - 1],
+            lo_s: t0,
+            hi_s: t1,
+            v0_mps: v0,
+            a_mps2: (v1 - v0) / (t1 - t0),
+            d0_m: self.distance_m[i],
+            grade: if self.grade.is_empty() {
+                0.0
+            } else {
+                self.grade[i]
+            },
+            index: i,
+        }
     }
 
     #[inline(always)]
@@ -431,5 +531,24 @@ mod tests {
         let (a, b) = (r.sample(123.4, 0), r.sample(723.4, 0));
         assert!((a.speed_mps - b.speed_mps).abs() < 1e-12);
         assert!((b.distance_m - a.distance_m - c.total_distance_m()).abs() < 1e-6);
+    }
+
+    /// The remembered segment gives `sample`'s numbers exactly, through lap ends, at
+    /// steps that do not divide the samples, and after a jump back.
+    #[test]
+    fn segment_sampling_is_sample() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+        for (name, laps, dt) in [("udds", 3, 0.1), ("hwfet", 2, 0.37), ("us06", 1, 0.25)] {
+            let c = load(name, dir).unwrap().repeated(laps);
+            let mut seg = Segment::default();
+            let n = (c.duration_s() / dt).ceil() as u64 + 3;
+            for k in 0..n {
+                let t = k as f64 * dt;
+                assert_eq!(c.sample_in(t, &mut seg), c.sample(t, 0), "{name} at {t} s");
+            }
+            for t in [5.0, 700.3, 0.0, 1e9] {
+                assert_eq!(c.sample_in(t, &mut seg), c.sample(t, 0), "{name} at {t} s");
+            }
+        }
     }
 }

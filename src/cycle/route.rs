@@ -81,6 +81,15 @@ impl Route {
         }
     }
 
+    /// The heading of a straight road (where the pose needs no more than the distance).
+    #[inline(always)]
+    pub fn straight_yaw(&self) -> Option<f64> {
+        match self {
+            Route::Straight { yaw_rad, .. } => Some(*yaw_rad),
+            _ => None,
+        }
+    }
+
     /// Pose at a cycle sample; `hint` carries the track segment between calls.
     #[inline(always)]
     pub fn pose(&self, cycle: &Cycle, s: &CycleSample, hint: &mut usize) -> Pose {
