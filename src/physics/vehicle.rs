@@ -171,6 +171,22 @@ impl VehicleParams {
         g
     }
 
+    /// The speeds a gear is kept between, km/h: [lo, hi) (what `shift` leaves alone).
+    pub fn gear_band_kmh(&self, gear: usize) -> (f64, f64) {
+        let g = gear.min(self.gear_ratios.len() - 1);
+        let hi = if g + 1 < self.gear_ratios.len() {
+            self.upshift_kmh[g]
+        } else {
+            f64::INFINITY
+        };
+        let lo = if g > 0 {
+            self.upshift_kmh[g - 1] - self.downshift_hysteresis_kmh
+        } else {
+            f64::NEG_INFINITY
+        };
+        (lo, hi)
+    }
+
     /// Engine speed in a gear, rpm (never below idle).
     pub fn rpm(&self, gear: usize, speed_mps: f64) -> f64 {
         let w = speed_mps / self.wheel_radius_m * self.gear_ratios[gear] * self.final_drive;
@@ -256,5 +272,23 @@ mod tests {
         assert!(brake[0] > v.wheel_loads_n(0.0, 0.0)[0]);
         let left = v.wheel_loads_n(0.0, 4.0);
         assert!(left[1] > left[0] && left[3] > left[2]);
+    }
+
+    /// A gear is kept exactly inside its band.
+    #[test]
+    fn gear_band_is_where_shift_keeps_the_gear() {
+        let v = VehicleParams::default();
+        for g in 0..v.gear_ratios.len() {
+            let (lo, hi) = v.gear_band_kmh(g);
+            for i in 0..2000 {
+                let kmh = i as f64 * 0.0831;
+                let kept = v.shift(g, kmh / 3.6) == g;
+                assert_eq!(
+                    kept,
+                    kmh / 3.6 * 3.6 >= lo && kmh / 3.6 * 3.6 < hi,
+                    "{g} {kmh}"
+                );
+            }
+        }
     }
 }

@@ -145,6 +145,8 @@ pub struct Model {
     start: Option<StepStart>,
     /// The auto controller's integrator.
     pi: Pi,
+    /// The speeds the current gear holds between, km/h (`Vehicle::gear_band_kmh`).
+    gear_band_kmh: (f64, f64),
     /// The sun, refreshed every `SUN_REFRESH_S` simulated seconds.
     sun: SunState,
     sun_t_s: f64,
@@ -273,6 +275,7 @@ impl Model {
             prev: state,
             start: None,
             pi: Pi::default(),
+            gear_band_kmh: (f64::INFINITY, f64::NEG_INFINITY),
             sun: SunState::default(),
             sun_t_s: f64::NEG_INFINITY,
             integrated: [0.0; flow::NF],
@@ -309,6 +312,7 @@ impl Model {
         let t0 = self.cfg.cabin.t_init_c.unwrap_or(self.cfg.ambient.t_c);
         self.d = derive(&self.cfg, self.d.m_da_kg, t0);
         self.sun_t_s = f64::NEG_INFINITY;
+        self.gear_band_kmh = (f64::INFINITY, f64::NEG_INFINITY);
         self.h_cache = HCache::new();
         self.solar_memo = None;
         self.have_prev = false;
@@ -451,7 +455,14 @@ impl Model {
         let ideal = self.cfg.control.mode == ControlMode::Ideal;
         let e_before = self.stored_j;
         self.refresh_solar(k0.t_s, k0.yaw_rad);
-        self.state.gear = self.cfg.vehicle.shift(self.state.gear, k0.speed_mps);
+        // The gearbox: searched only when the speed leaves the current gear's band.
+        let kmh = k0.speed_mps * 3.6;
+        let (lo, hi) = self.gear_band_kmh;
+        if !(kmh >= lo && kmh < hi) {
+            let v = &self.cfg.vehicle;
+            self.state.gear = v.shift(self.state.gear, k0.speed_mps);
+            self.gear_band_kmh = v.gear_band_kmh(self.state.gear);
+        }
         let now = &self.state;
         let (w_before, c_before) = (now.w_cabin(), now.c_co2());
         let d = &self.d;
