@@ -166,6 +166,8 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
         .iter()
         .map(|c| c.trim().trim_matches('"').to_string())
         .collect();
+    // One buffer for every row's fields (no allocation per row).
+    let mut fields: Vec<&str> = Vec::with_capacity(cells.len());
     for (idx, line) in lines {
         let ln = idx + 1;
         if t.len() >= MAX_ROWS {
@@ -175,7 +177,8 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
                 format!("too many rows: a cycle may have at most {MAX_ROWS}"),
             ));
         }
-        let fields: Vec<&str> = line.split(',').collect();
+        fields.clear();
+        fields.extend(line.split(','));
         if fields.len() < cells.len() {
             return Err(err(
                 Some(ln),
