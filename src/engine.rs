@@ -9,6 +9,7 @@ use crate::physics::economy;
 use crate::physics::model::{Kinematics, Model, StepOut, flow};
 use crate::physics::psychro;
 use crate::physics::vehicle::Powertrain;
+use crate::physics::{fmax, fmin};
 use crate::settings::Setting;
 use serde::Serialize;
 
@@ -252,9 +253,9 @@ impl Engine {
     #[inline(always)]
     fn advance_any(&mut self) {
         let t = self.steps as f64 * self.dt_s;
-        let dt = self.dt_s.min(self.end_s - t);
+        let dt = fmin(self.dt_s, self.end_s - t);
         let k0 = self.kinematics(t);
-        let t1 = ((self.steps + 1) as f64 * self.dt_s).min(self.end_s);
+        let t1 = fmin((self.steps + 1) as f64 * self.dt_s, self.end_s);
         self.next_k = self.sample_at(t1);
         self.next_hint = (self.segment.index(), self.track_hint);
         self.next_t_s = t1;
@@ -285,12 +286,12 @@ fn steps_to(end_s: f64, dt_s: f64) -> u64 {
 fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setpoint_c: f64) {
     let [r_e, r_w, r_c] = m.residuals;
     tot.residual_energy_j += r_e;
-    tot.residual_energy_max_j = tot.residual_energy_max_j.max(r_e.abs());
+    tot.residual_energy_max_j = fmax(tot.residual_energy_max_j, r_e.abs());
     tot.residual_water_kg += r_w;
-    tot.residual_water_max_kg = tot.residual_water_max_kg.max(r_w.abs());
+    tot.residual_water_max_kg = fmax(tot.residual_water_max_kg, r_w.abs());
     tot.residual_co2_kg += r_c;
-    tot.residual_co2_max_kg = tot.residual_co2_max_kg.max(r_c.abs());
-    tot.t_cabin_max_c = tot.t_cabin_max_c.max(t_cabin_c);
+    tot.residual_co2_max_kg = fmax(tot.residual_co2_max_kg, r_c.abs());
+    tot.t_cabin_max_c = fmax(tot.t_cabin_max_c, t_cabin_c);
     tot.t_cabin_sum_c_s += t_cabin_c * dt;
     if tot.time_to_comfort_s.is_none() && (t_cabin_c - setpoint_c).abs() <= 1.0 {
         tot.time_to_comfort_s = Some(t);

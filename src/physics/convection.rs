@@ -95,12 +95,13 @@ impl ConvectionParams {
         match self.model {
             ConvectionModel::Constant => self.h_const_w_m2k,
             ConvectionModel::Fayazbakhsh => 0.6 + 6.64 * v.sqrt(),
-            ConvectionModel::FlatPlateThesis => self
-                .flat_plate(v, 0.332, pr3, pow08)
-                .max(self.h_floor_thesis_w_m2k),
-            ConvectionModel::FlatPlate => self
-                .flat_plate(v, 0.664, pr3, pow08)
-                .max(self.h_natural_w_m2k),
+            ConvectionModel::FlatPlateThesis => super::fmax(
+                self.flat_plate(v, 0.332, pr3, pow08),
+                self.h_floor_thesis_w_m2k,
+            ),
+            ConvectionModel::FlatPlate => {
+                super::fmax(self.flat_plate(v, 0.664, pr3, pow08), self.h_natural_w_m2k)
+            }
         }
     }
 

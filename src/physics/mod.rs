@@ -16,3 +16,16 @@ pub mod surface;
 pub mod vehicle;
 pub mod ventilation;
 pub mod warm_pow;
+
+/// `a.max(b)` for numbers: one `maxsd` (`f64::max` also orders NaN, at three instructions
+/// in the step's hot path). Equal to it unless `b` is NaN.
+#[inline(always)]
+pub fn fmax(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
+/// `a.min(b)` for numbers, as [`fmax`].
+#[inline(always)]
+pub fn fmin(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
+}

@@ -190,7 +190,7 @@ impl VehicleParams {
     /// Engine speed in a gear, rpm (never below idle).
     pub fn rpm(&self, gear: usize, speed_mps: f64) -> f64 {
         let w = speed_mps / self.wheel_radius_m * self.gear_ratios[gear] * self.final_drive;
-        (w * 60.0 / std::f64::consts::TAU).max(self.idle_rpm)
+        super::fmax(w * 60.0 / std::f64::consts::TAU, self.idle_rpm)
     }
 
     /// Tractive force at the wheels, N: F = m a + ½ρ C_d A V² + C_rr m g cos θ + m g sin θ.

@@ -15,6 +15,7 @@ use crate::physics::powertrain::{t_engine_c, t_exhaust_c};
 use crate::physics::psychro::{self, cp_moist, t_from_h};
 use crate::physics::surface::{Facing, N_SURF};
 use crate::physics::vehicle::Powertrain;
+use crate::physics::{fmax, fmin};
 
 /// Indices of the integrated flows (`Flows`): W, kg/s.
 pub mod flow {
@@ -258,7 +259,10 @@ pub(super) fn eval<const SHOW: bool>(
 
     // Leakage.
     let air_speed = k.speed_mps + cfg.convection.wind_mps;
-    let m_inf = (d.leak_per_mps * air_speed.abs()).max(cfg.ventilation.infiltration_min_kg_s);
+    let m_inf = fmax(
+        d.leak_per_mps * air_speed.abs(),
+        cfg.ventilation.infiltration_min_kg_s,
+    );
     let q_ven = m_inf * (amb.h_j_kg - h_cabin);
 
     // The loop.
@@ -333,7 +337,7 @@ pub(super) fn eval<const SHOW: bool>(
     // Heater (or the ideal source) then mixing behind the blend door, by enthalpy.
     let (vent, q_hvac) = if m > 0.0 {
         let v = Air::from_hw(
-            evap_out.h_j_kg + (q_heater + q_ideal.min(0.0)) / m,
+            evap_out.h_j_kg + (q_heater + fmin(q_ideal, 0.0)) / m,
             evap_out.w,
         );
         (v, m * (v.h_j_kg - h_cabin))
@@ -374,9 +378,9 @@ pub(super) fn eval<const SHOW: bool>(
         // Warm-up: waste heat in, heater core and radiator out.
         let e = &cfg.engine;
         let p_shaft =
-            p_wheel.max(0.0) / cfg.vehicle.drivetrain_eff + p_comp + p_blower / e.alternator_eff;
+            fmax(p_wheel, 0.0) / cfg.vehicle.drivetrain_eff + p_comp + p_blower / e.alternator_eff;
         let q_waste = e.coolant_fraction * (e.idle_fuel_w + p_shaft / e.eta_marginal);
-        let q_rad = e.radiator_w_k * (xs[x::T_COOLANT] - e.thermostat_c).max(0.0);
+        let q_rad = e.radiator_w_k * fmax(xs[x::T_COOLANT] - e.thermostat_c, 0.0);
         (q_waste - q_heater - q_rad) / e.coolant_capacity_j_k
     } else {
         0.0
@@ -420,7 +424,7 @@ pub(super) fn eval<const SHOW: bool>(
     f[flow::FUEL_HVAC] = fuel;
     f[flow::HVAC_BATTERY] = p_hvac_bat;
     f[flow::DRIVE_BATTERY] = p_drive_bat;
-    f[flow::WHEEL_POS] = p_wheel.max(0.0);
+    f[flow::WHEEL_POS] = fmax(p_wheel, 0.0);
     f[flow::BOUND_ENERGY] = boundary;
     f[flow::BOUND_WATER] = water_boundary;
     f[flow::BOUND_CO2] = co2_boundary;
