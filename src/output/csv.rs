@@ -1,6 +1,6 @@
 //! The CSV trace: one row per output interval, streamed through a buffer.
 
-use super::fmt::{MAX_LEN, write_fixed};
+use super::fmt::{MAX_LEN, write_fixed_const};
 use crate::engine::Signals;
 use std::io::Write;
 
@@ -142,6 +142,9 @@ impl RowClock {
     }
 }
 
+// `CsvWriter::write` lists one index per column.
+const _: () = assert!(COLUMNS.len() == 46, "CsvWriter::write names each column's index");
+
 /// The longest row: every number at its longest, commas, newline.
 const ROW_MAX: usize = COLUMNS.len() * (MAX_LEN + 1);
 
@@ -165,15 +168,23 @@ impl<W: Write> CsvWriter<W> {
     }
 
     pub fn write(&mut self, s: &Signals) -> std::io::Result<()> {
+        let v = values(s);
         let row = &mut self.row[..];
         let mut n = 0;
-        for (i, (v, (_, d))) in values(s).iter().zip(COLUMNS.iter()).enumerate() {
-            if i > 0 {
-                row[n] = b',';
-                n += 1;
-            }
-            n += write_fixed(&mut row[n..n + MAX_LEN], *v, *d);
+        // Each column with its decimals as a constant (46 formatters, each folded).
+        macro_rules! columns {
+            ($($i:literal),*) => {$(
+                if $i > 0 {
+                    row[n] = b',';
+                    n += 1;
+                }
+                n += write_fixed_const::<{ COLUMNS[$i].1 }>(&mut row[n..n + MAX_LEN], v[$i]);
+            )*};
         }
+        columns!(
+            0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
+            24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45
+        );
         row[n] = b'\n';
         self.rows += 1;
         self.w.write_all(&row[..=n])

@@ -80,8 +80,19 @@ fn eight_digits(n: u32) -> u64 {
 /// written as `nan`, `inf` or `-inf`; a value that rounds to zero has no sign.
 #[inline]
 pub fn write_fixed(out: &mut [u8], v: f64, decimals: usize) -> usize {
+    fixed(out, v, decimals.min(9))
+}
+
+/// [`write_fixed`] with the decimals known when compiling: the branches and shifts that
+/// depend on them fold away (a trace's columns each have their own).
+#[inline]
+pub fn write_fixed_const<const DECIMALS: usize>(out: &mut [u8], v: f64) -> usize {
+    fixed(out, v, DECIMALS)
+}
+
+#[inline(always)]
+fn fixed(out: &mut [u8], v: f64, decimals: usize) -> usize {
     let out: &mut [u8; MAX_LEN] = (&mut out[..MAX_LEN]).try_into().unwrap();
-    let decimals = decimals.min(9);
     let scaled = v * POW10[decimals];
     if !scaled.is_finite() || scaled.abs() >= 9.0e18 {
         return write_special(out, v);
