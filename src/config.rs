@@ -283,6 +283,12 @@ impl ConfigBuilder {
     }
 
     pub fn build(&self) -> Result<Config, String> {
+        if self.overrides.is_empty() {
+            // Nothing to merge: the defaults themselves (no round trip through TOML).
+            let cfg = Config::default();
+            cfg.validate()?;
+            return Ok(cfg);
+        }
         let mut base = Config::default_table();
         let mut leaves = Vec::new();
         flatten("", &self.overrides, &mut leaves);
