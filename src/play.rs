@@ -280,18 +280,35 @@ pub fn run_observed(
 /// (when rows are taken), no script event is due before any but the first, and they stay
 /// inside one 64-step block (the stop, pace and progress checks come after its last step).
 fn run_length(s: u64, dt: f64, event_s: Option<f64>, rows: Option<&RowClock>) -> u64 {
-    let block_end = (s | 0x3F) + 1;
-    let mut n = 1;
-    while s + n < block_end {
-        let next = s + n;
-        if event_s.is_some_and(|e| e <= next as f64 * dt + 1e-9 * dt)
-            || rows.is_some_and(|r| r.due((next - 1) as f64 * dt))
-        {
-            break;
-        }
-        n += 1;
+    let mut end = (s | 0x3F) + 1;
+    if let Some(e) = event_s {
+        // The first step the event is due before (the loop's own test).
+        let due = |m: u64| e <= m as f64 * dt + 1e-9 * dt;
+        end = first_true(s + 1, end, (e - 1e-9 * dt) / dt, due);
     }
-    n
+    if let Some(r) = rows {
+        // The first step a row follows, and that step included.
+        let due = |j: u64| r.due(j as f64 * dt);
+        end = end.min(first_true(s, end, r.first_due_s() / dt, due) + 1);
+    }
+    end - s
+}
+
+/// The first j in [from, limit) with `pred(j)` (or `limit`), for a predicate that stays true
+/// once true, searched from the estimate `guess` (exact steps, found in one or two tests).
+fn first_true(from: u64, limit: u64, guess: f64, pred: impl Fn(u64) -> bool) -> u64 {
+    let mut j = if guess > from as f64 {
+        (guess as u64).clamp(from, limit)
+    } else {
+        from
+    };
+    while j > from && pred(j - 1) {
+        j -= 1;
+    }
+    while j < limit && !pred(j) {
+        j += 1;
+    }
+    j
 }
 
 fn draw_progress(t: f64, end: f64, wall: f64) {
@@ -330,5 +347,38 @@ mod tests {
         assert_eq!(run_length(10, dt, None, Some(&rows)), 1);
         // The earliest of them wins.
         assert_eq!(run_length(1, dt, Some(0.5), Some(&rows)), 4);
+    }
+
+    /// The run length found from estimates is the step-by-step one, for odd steps, rates
+    /// and event times.
+    #[test]
+    fn runs_of_steps_match_a_step_by_step_search() {
+        let linear = |s: u64, dt: f64, ev: Option<f64>, rows: Option<&RowClock>| {
+            let block_end = (s | 0x3F) + 1;
+            let mut n = 1;
+            while s + n < block_end {
+                let next = s + n;
+                if ev.is_some_and(|e| e <= next as f64 * dt + 1e-9 * dt)
+                    || rows.is_some_and(|r| r.due((next - 1) as f64 * dt))
+                {
+                    break;
+                }
+                n += 1;
+            }
+            n
+        };
+        for (dt, rate) in [(0.1, 1.0), (0.37, 2.5), (0.05, 3.7), (1.0, 10.0)] {
+            let mut rows = RowClock::new(rate, dt);
+            for s in 0..3000u64 {
+                let t = s as f64 * dt;
+                let ev = Some(t + (s % 17) as f64 * 0.093);
+                for e in [None, ev] {
+                    for r in [None, Some(&rows)] {
+                        assert_eq!(run_length(s, dt, e, r), linear(s, dt, e, r), "{s} {dt}");
+                    }
+                }
+                rows.take(t);
+            }
+        }
     }
 }

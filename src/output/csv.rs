@@ -125,6 +125,11 @@ impl RowClock {
         }
     }
 
+    /// The earliest time the next row is due at, s (about: `due` decides).
+    pub fn first_due_s(&self) -> f64 {
+        self.next as f64 * self.every_s - self.tol_s
+    }
+
     /// Whether a row is due at `t_s` (without taking it).
     pub fn due(&self, t_s: f64) -> bool {
         t_s + self.tol_s >= self.next as f64 * self.every_s
@@ -143,7 +148,10 @@ impl RowClock {
 }
 
 // `CsvWriter::write` lists one index per column.
-const _: () = assert!(COLUMNS.len() == 46, "CsvWriter::write names each column's index");
+const _: () = assert!(
+    COLUMNS.len() == 46,
+    "CsvWriter::write names each column's index"
+);
 
 /// The longest row: every number at its longest, commas, newline.
 const ROW_MAX: usize = COLUMNS.len() * (MAX_LEN + 1);
