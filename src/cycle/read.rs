@@ -192,9 +192,12 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
         }
         let num = |i: usize| -> Result<f64, CycleError> {
             let s = fields[i].trim().trim_matches('"');
-            let x: f64 = s
-                .parse()
-                .map_err(|_| err(Some(ln), Some(&names[i]), format!("`{s}` is not a number")))?;
+            let x: f64 = match plain_decimal(s) {
+                Some(x) => x,
+                None => s.parse().map_err(|_| {
+                    err(Some(ln), Some(&names[i]), format!("`{s}` is not a number"))
+                })?,
+            };
             if !x.is_finite() {
                 return Err(err(
                     Some(ln),
@@ -216,6 +219,37 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
         }
     }
     finish(name, t, v, g, ix.map(|_| (xs, ys)))
+}
+
+/// A plain decimal (`123`, `-4.56`: at most 15 digits) read directly: the digits as an
+/// integer over a power of ten, one correctly rounded division, so exactly what `parse`
+/// gives (both operands are exact doubles). `None` for anything else, which `parse` reads.
+fn plain_decimal(s: &str) -> Option<f64> {
+    const POW10: [f64; 16] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+    ];
+    let b = s.as_bytes();
+    let (neg, b) = match b.first() {
+        Some(b'-') => (true, &b[1..]),
+        _ => (false, b),
+    };
+    let (mut m, mut digits, mut frac, mut point) = (0u64, 0usize, 0usize, false);
+    for &c in b {
+        match c {
+            b'0'..=b'9' => {
+                m = m * 10 + u64::from(c - b'0');
+                digits += 1;
+                frac += usize::from(point);
+            }
+            b'.' if !point => point = true,
+            _ => return None,
+        }
+    }
+    if digits == 0 || digits > 15 {
+        return None;
+    }
+    let x = m as f64 / POW10[frac];
+    Some(if neg { -x } else { x })
 }
 
 fn push_row(
@@ -355,6 +389,66 @@ fn parse_epa(name: &str, text: &str) -> Result<Cycle, CycleError> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn plain_decimals_read_as_parse_does() {
+        for t in [
+            "0",
+            "1",
+            "-0",
+            "12.5",
+            "0.125",
+            "-3.75",
+            "1369",
+            "27.9",
+            "88.51",
+            "0.1",
+            "123456789012345",
+            "9.99999999999999",
+            ".5",
+            "5.",
+            "-.25",
+        ] {
+            let want: f64 = t.parse().unwrap();
+            assert_eq!(
+                super::plain_decimal(t).map(f64::to_bits),
+                Some(want.to_bits()),
+                "{t}"
+            );
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let s = format!(
+                "{}.{:0w$}",
+                x % 100_000,
+                (x >> 20) % 1_000_000,
+                w = (x % 7) as usize
+            );
+            let want: f64 = s.parse().unwrap();
+            assert_eq!(
+                super::plain_decimal(&s).map(f64::to_bits),
+                Some(want.to_bits()),
+                "{s}"
+            );
+        }
+        for t in [
+            "",
+            "-",
+            ".",
+            "1e3",
+            "1.2.3",
+            "nan",
+            "inf",
+            "1,5",
+            "12345678901234567",
+        ] {
+            assert_eq!(super::plain_decimal(t), None, "{t}");
+        }
+    }
+
     use super::*;
 
     fn e(text: &str) -> String {
