@@ -160,7 +160,17 @@ const ROW_MAX: usize = COLUMNS.len() * (MAX_LEN + 1);
 pub struct CsvWriter<W: Write> {
     w: W,
     row: Box<[u8; ROW_MAX]>,
+    /// Each column's last value and its text: a value unchanged since the last row (the
+    /// ambient, the set-point, the fan, the switches …) is copied, not formatted again.
+    last: Box<[Formatted; COLUMNS.len()]>,
     pub rows: u64,
+}
+
+#[derive(Clone, Copy)]
+struct Formatted {
+    bits: u64,
+    len: usize,
+    text: [u8; MAX_LEN],
 }
 
 impl<W: Write> CsvWriter<W> {
@@ -168,9 +178,21 @@ impl<W: Write> CsvWriter<W> {
         let header: Vec<&str> = COLUMNS.iter().map(|c| c.0).collect();
         w.write_all(header.join(",").as_bytes())?;
         w.write_all(b"\n")?;
+        // Start from 0 in every column, formatted with the column's decimals.
+        let mut last = Box::new(
+            [Formatted {
+                bits: 0f64.to_bits(),
+                len: 0,
+                text: [0; MAX_LEN],
+            }; COLUMNS.len()],
+        );
+        for (f, (_, d)) in last.iter_mut().zip(COLUMNS.iter()) {
+            f.len = super::fmt::write_fixed(&mut f.text, 0.0, *d);
+        }
         Ok(CsvWriter {
             w,
             row: Box::new([0; ROW_MAX]),
+            last,
             rows: 0,
         })
     }
@@ -178,15 +200,26 @@ impl<W: Write> CsvWriter<W> {
     pub fn write(&mut self, s: &Signals) -> std::io::Result<()> {
         let v = values(s);
         let row = &mut self.row[..];
+        let last = &mut self.last;
         let mut n = 0;
-        // Each column with its decimals as a constant (46 formatters, each folded).
+        // Each column with its decimals as a constant (46 formatters, each folded), or its
+        // last text when the value is the same.
         macro_rules! columns {
             ($($i:literal),*) => {$(
                 if $i > 0 {
                     row[n] = b',';
                     n += 1;
                 }
-                n += write_fixed_const::<{ COLUMNS[$i].1 }>(&mut row[n..n + MAX_LEN], v[$i]);
+                let (f, bits) = (&mut last[$i], v[$i].to_bits());
+                let out: &mut [u8; MAX_LEN] = (&mut row[n..n + MAX_LEN]).try_into().unwrap();
+                if f.bits != bits {
+                    f.len = write_fixed_const::<{ COLUMNS[$i].1 }>(out, v[$i]);
+                    f.text = *out;
+                    f.bits = bits;
+                } else {
+                    *out = f.text;
+                }
+                n += f.len;
             )*};
         }
         columns!(
@@ -205,7 +238,33 @@ impl<W: Write> CsvWriter<W> {
 
 #[cfg(test)]
 mod tests {
-    use super::RowClock;
+    use super::{CsvWriter, RowClock};
+    use crate::engine::Signals;
+
+    /// Rows written after others (columns copied from the last row when unchanged) are the
+    /// rows a fresh writer writes.
+    #[test]
+    fn rows_do_not_depend_on_the_rows_before() {
+        let row = |w: &mut CsvWriter<Vec<u8>>, s: &Signals| {
+            w.w.clear();
+            w.write(s).unwrap();
+            String::from_utf8(w.w.clone()).unwrap()
+        };
+        let a = Signals {
+            time_s: 12.0,
+            t_cabin_c: 31.25,
+            ..Default::default()
+        };
+        let mut b = a;
+        b.t_cabin_c = -0.0;
+        b.out.q_amb_w = 1234.5678;
+        b.gear = 3;
+        let mut w = CsvWriter::new(Vec::new()).unwrap();
+        for s in [a, b, b, a, Signals::default(), a] {
+            let mut fresh = CsvWriter::new(Vec::new()).unwrap();
+            assert_eq!(row(&mut w, &s), row(&mut fresh, &s));
+        }
+    }
 
     #[test]
     fn rows_fall_on_multiples_of_the_interval() {
