@@ -158,6 +158,14 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
     }
     let factor = |i: usize| roles[i].map(|r| r.1).unwrap_or(1.0);
     let (ft, fv) = (factor(it), factor(iv));
+    if cells.len() == 2 && ig.is_none() && ix.is_none() {
+        // Time and speed only (every shipped trace): rows read byte by byte; anything out of
+        // the ordinary goes to the general reader below, which names the problem.
+        let body = header.as_ptr() as usize - text.as_ptr() as usize + header.len();
+        if let Some((t, v)) = two_columns(&text[body..], it == 0, ft, fv) {
+            return finish(name, t, v, Vec::new(), None);
+        }
+    }
     let mut t = Vec::new();
     let mut v = Vec::new();
     let mut g = Vec::new();
@@ -192,7 +200,7 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
         }
         let num = |i: usize| -> Result<f64, CycleError> {
             let s = fields[i].trim().trim_matches('"');
-            let x: f64 = match plain_decimal(s) {
+            let x: f64 = match plain_decimal(s.as_bytes()) {
                 Some(x) => x,
                 None => s.parse().map_err(|_| {
                     err(Some(ln), Some(&names[i]), format!("`{s}` is not a number"))
@@ -221,14 +229,35 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
     finish(name, t, v, g, ix.map(|_| (xs, ys)))
 }
 
+/// Rows of two plain decimals (time and speed, `time_first` or not), scaled: `None` at the
+/// first row that is not that, or that the checks of `push_row` refuse.
+fn two_columns(body: &str, time_first: bool, ft: f64, fv: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let rows = body.len() / 4;
+    let (mut t, mut v) = (Vec::with_capacity(rows), Vec::with_capacity(rows));
+    for line in body.as_bytes().split(|&c| c == b'\n') {
+        let line = line.strip_suffix(b"\r").unwrap_or(line);
+        if line.iter().all(|c| matches!(c, b' ' | b'\t')) {
+            continue;
+        }
+        let comma = line.iter().position(|&c| c == b',')?;
+        let (a, b) = (&line[..comma], &line[comma + 1..]);
+        let (a, b) = (plain_decimal(a)?, plain_decimal(b)?);
+        let (ti, vi) = if time_first { (a, b) } else { (b, a) };
+        if t.len() >= MAX_ROWS {
+            return None;
+        }
+        push_row(&mut t, &mut v, ti * ft, vi * fv, 0, "", "").ok()?;
+    }
+    Some((t, v))
+}
+
 /// A plain decimal (`123`, `-4.56`: at most 15 digits) read directly: the digits as an
 /// integer over a power of ten, one correctly rounded division, so exactly what `parse`
 /// gives (both operands are exact doubles). `None` for anything else, which `parse` reads.
-fn plain_decimal(s: &str) -> Option<f64> {
+fn plain_decimal(b: &[u8]) -> Option<f64> {
     const POW10: [f64; 16] = [
         1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
     ];
-    let b = s.as_bytes();
     let (neg, b) = match b.first() {
         Some(b'-') => (true, &b[1..]),
         _ => (false, b),
@@ -390,6 +419,22 @@ fn parse_epa(name: &str, text: &str) -> Result<Cycle, CycleError> {
 #[cfg(test)]
 mod tests {
 
+    /// The two-column reader and the general one read the same cycle.
+    #[test]
+    fn two_column_rows_read_as_the_general_reader_does() {
+        for (name, _, text) in crate::cycle::SHIPPED.iter() {
+            // A space after each comma sends every row to the general reader.
+            let spaced = text.replace(',', ", ");
+            let fast = parse(name, text).unwrap();
+            let general = parse(name, &spaced).unwrap();
+            assert_eq!(fast, general, "{name}");
+            assert!(fast.time_s.len() > 100);
+        }
+        // Out-of-the-ordinary rows fall back and are reported with their line.
+        let e = parse("x", "time_s,speed_mps\n0,0\n1,-2\n").unwrap_err();
+        assert_eq!(e.line, Some(3));
+    }
+
     #[test]
     fn plain_decimals_read_as_parse_does() {
         for t in [
@@ -411,7 +456,7 @@ mod tests {
         ] {
             let want: f64 = t.parse().unwrap();
             assert_eq!(
-                super::plain_decimal(t).map(f64::to_bits),
+                super::plain_decimal(t.as_bytes()).map(f64::to_bits),
                 Some(want.to_bits()),
                 "{t}"
             );
@@ -429,7 +474,7 @@ mod tests {
             );
             let want: f64 = s.parse().unwrap();
             assert_eq!(
-                super::plain_decimal(&s).map(f64::to_bits),
+                super::plain_decimal(s.as_bytes()).map(f64::to_bits),
                 Some(want.to_bits()),
                 "{s}"
             );
@@ -445,7 +490,7 @@ mod tests {
             "1,5",
             "12345678901234567",
         ] {
-            assert_eq!(super::plain_decimal(t), None, "{t}");
+            assert_eq!(super::plain_decimal(t.as_bytes()), None, "{t}");
         }
     }
 
