@@ -244,14 +244,20 @@ impl Engine {
 
     #[inline(always)]
     fn advance_by_any(&mut self, n: u64) {
-        for _ in 0..n.min(self.n_steps.saturating_sub(self.steps)) {
-            self.advance_any();
+        let n = n.min(self.n_steps.saturating_sub(self.steps));
+        // Only the last step is seen (`signals()`): the others need not keep their start.
+        for _ in 1..n {
+            self.advance_any::<false>();
+        }
+        if n > 0 {
+            self.advance_any::<true>();
         }
     }
 
-    /// One step, inlined into each instruction-set variant of `advance_by`.
+    /// One step, inlined into each instruction-set variant of `advance_by`; `SEEN` keeps
+    /// what `signals()` shows of it.
     #[inline(always)]
-    fn advance_any(&mut self) {
+    fn advance_any<const SEEN: bool>(&mut self) {
         let t = self.steps as f64 * self.dt_s;
         let dt = fmin(self.dt_s, self.end_s - t);
         let k0 = self.kinematics(t);
@@ -259,7 +265,11 @@ impl Engine {
         self.next_k = self.sample_at(t1);
         self.next_hint = (self.segment.index(), self.track_hint);
         self.next_t_s = t1;
-        self.model.step(dt, &k0, &self.next_k);
+        if SEEN {
+            self.model.step(dt, &k0, &self.next_k);
+        } else {
+            self.model.step_unseen(dt, &k0, &self.next_k);
+        }
         self.steps += 1;
         let setpoint = self.model.cfg.control.setpoint_c;
         let t_cabin_c = self.model.out_t_cabin_c();

@@ -440,6 +440,18 @@ impl Model {
     /// lags are sampled once per step.
     #[inline(always)]
     pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) {
+        self.step_as::<true>(dt, k0, k1);
+    }
+
+    /// [`step`](Self::step) for a step no consumer will look at: its start is not kept, so
+    /// `out` is for after a `step`.
+    #[inline(always)]
+    pub(crate) fn step_unseen(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) {
+        self.step_as::<false>(dt, k0, k1);
+    }
+
+    #[inline(always)]
+    fn step_as<const KEEP: bool>(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) {
         if dt != self.lag_dt {
             let h = &self.cfg.hvac;
             self.lag = [
@@ -517,25 +529,34 @@ impl Model {
         };
         let (e1, e0) = (&self.evals[cur], &self.evals[cur ^ 1]);
         let (ad, bd) = (a * dt, b * dt);
-        // The start of this step is kept for consumers (`prev`) as the state moves on.
-        let (next, start) = (&mut self.state, &mut self.prev);
-        for (((x, x0), r1), r0) in next
-            .x
-            .iter_mut()
-            .zip(&mut start.x)
-            .zip(&e1.rates)
-            .zip(&e0.rates)
-        {
-            *x0 = *x;
-            *x += ad * r1 + bd * r0;
+        let next = &mut self.state;
+        // The actuators and the body before they move.
+        let (fan0, blend0, recirc0) = (next.fan_kg_s, next.blend, next.recirc_frac);
+        let (pitch0, roll0) = (next.pitch_deg, next.roll_deg);
+        if KEEP {
+            // The start of this step is kept for consumers (`prev`) as the state moves on.
+            let start = &mut self.prev;
+            for (((x, x0), r1), r0) in next
+                .x
+                .iter_mut()
+                .zip(&mut start.x)
+                .zip(&e1.rates)
+                .zip(&e0.rates)
+            {
+                *x0 = *x;
+                *x += ad * r1 + bd * r0;
+            }
+            start.fan_kg_s = fan0;
+            start.recirc_frac = recirc0;
+            start.blend = blend0;
+            start.gear = next.gear;
+            start.pitch_deg = pitch0;
+            start.roll_deg = roll0;
+        } else {
+            for ((x, r1), r0) in next.x.iter_mut().zip(&e1.rates).zip(&e0.rates) {
+                *x += ad * r1 + bd * r0;
+            }
         }
-        start.fan_kg_s = next.fan_kg_s;
-        start.recirc_frac = next.recirc_frac;
-        start.blend = next.blend;
-        start.gear = next.gear;
-        start.pitch_deg = next.pitch_deg;
-        start.roll_deg = next.roll_deg;
-        let now = &*start;
         for ((f, f1), f0) in self.integrated.iter_mut().zip(&e1.flows).zip(&e0.flows) {
             *f += ad * f1 + bd * f0;
         }
@@ -550,23 +571,26 @@ impl Model {
 
         // Actuators and body attitude follow their targets.
         let [lb, lbl, lf, lbody] = self.lag;
-        next.fan_kg_s = now.fan_kg_s + (cmd.fan_kg_s - now.fan_kg_s) * lb;
-        next.blend = now.blend + (cmd.blend - now.blend) * lbl;
+        next.fan_kg_s = fan0 + (cmd.fan_kg_s - fan0) * lb;
+        next.blend = blend0 + (cmd.blend - blend0) * lbl;
         let r_target = if cmd.recirc {
             cfg.hvac.recirc_fraction
         } else {
             0.0
         };
-        next.recirc_frac = now.recirc_frac + (r_target - now.recirc_frac) * lf;
+        next.recirc_frac = recirc0 + (r_target - recirc0) * lf;
         let v = &cfg.vehicle;
-        next.pitch_deg =
-            now.pitch_deg + (v.pitch_deg_per_mps2 * k0.accel_mps2 - now.pitch_deg) * lbody;
-        next.roll_deg = now.roll_deg + (v.roll_deg_per_mps2 * k0.a_lat_mps2 - now.roll_deg) * lbody;
-        self.start = Some(StepStart {
-            k: *k0,
-            ac: cmd.ac,
-            h_o: h0,
-        });
+        next.pitch_deg = pitch0 + (v.pitch_deg_per_mps2 * k0.accel_mps2 - pitch0) * lbody;
+        next.roll_deg = roll0 + (v.roll_deg_per_mps2 * k0.a_lat_mps2 - roll0) * lbody;
+        self.start = if KEEP {
+            Some(StepStart {
+                k: *k0,
+                ac: cmd.ac,
+                h_o: h0,
+            })
+        } else {
+            None
+        };
         let s = &self.state;
 
         // Conservation: what the stores gained against the boundary flows, summed
