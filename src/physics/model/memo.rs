@@ -7,9 +7,6 @@ use crate::physics::sun::SunState;
 use crate::physics::surface::N_SURF;
 use crate::physics::warm_pow::WarmPow08;
 
-/// Sun azimuth, altitude and vehicle yaw: what surface irradiance depends on.
-pub(super) type SunKey = (f64, f64, f64);
-
 /// The sun on the body for one (sun, heading), in the forms the step uses: what each surface
 /// absorbs (as a heating rate of its node) and what the glass lets through.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

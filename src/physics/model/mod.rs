@@ -17,7 +17,7 @@ use super::vehicle::Powertrain;
 use crate::config::{Config, Integrator};
 use flux::{Eval, Shown, eval, irradiance};
 pub use flux::{Flows, flow};
-use memo::{HCache, Solar, SunKey, SunView};
+use memo::{HCache, Solar, SunView};
 pub use state::State;
 use state::{NX, T_COOLANT, T_MASS, T_SURF};
 
@@ -168,9 +168,9 @@ pub struct Model {
     lag_dt: f64,
     lag: [f64; 4],
     h_cache: HCache,
-    /// Sun on the surfaces for the last (sun, heading): on a straight road it changes once a
-    /// simulated second.
-    solar_memo: Option<(SunKey, Solar)>,
+    /// Sun on the surfaces for the sun of `sun_t_s` and a heading (radians): on a straight
+    /// road it changes when the sun is moved, every `SUN_REFRESH_S`.
+    solar_memo: Option<(f64, Solar)>,
 }
 
 fn derive(cfg: &Config, m_da_kg: f64, t0_cabin_c: f64) -> Derived {
@@ -420,16 +420,16 @@ impl Model {
     fn refresh_solar(&mut self, t_s: f64, yaw_rad: f64) {
         // The sun moves 0.04° in 10 s (surface irradiance by well under 0.1 %): refresh
         // it every 10 simulated seconds.
-        if t_s - self.sun_t_s >= SUN_REFRESH_S || t_s < self.sun_t_s {
+        let moved = t_s - self.sun_t_s >= SUN_REFRESH_S || t_s < self.sun_t_s;
+        if moved {
             self.sun = self.d.sun_day.at_run_time(t_s);
             self.sun_t_s = t_s;
         }
-        let sun = self.sun;
-        let key = (sun.azimuth_rad, sun.altitude_rad, yaw_rad);
-        if !matches!(&self.solar_memo, Some((k, _)) if *k == key) {
-            let view = SunView::new(&sun, yaw_rad);
+        // The memo holds for its heading until the sun moves.
+        if moved || !matches!(&self.solar_memo, Some((y, _)) if *y == yaw_rad) {
+            let view = SunView::new(&self.sun, yaw_rad);
             let irr = irradiance(&self.d, self.cfg.sun.ground_reflectance, &view);
-            self.solar_memo = Some((key, Solar::new(&self.d, &irr)));
+            self.solar_memo = Some((yaw_rad, Solar::new(&self.d, &irr)));
         }
     }
 
