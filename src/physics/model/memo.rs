@@ -75,12 +75,13 @@ impl SunView {
     }
 }
 
-/// The last two outside-convection evaluations: a step's end speed is the next one's start.
-/// Emptied (`new`) whenever a setting changes, so it never outlives its convection model.
+/// The last outside-convection evaluation: a step's end speed is the next one's start (and
+/// a stop holds one speed). Emptied (`new`) whenever a setting changes, so it never outlives
+/// its convection model.
 #[derive(Debug, Clone)]
 pub(super) struct HCache {
-    entries: [(f64, f64); 2],
-    next: usize,
+    /// Air speed, m/s, and its h, W/(m² K).
+    last: (f64, f64),
     /// Re^0.8 from the last step's.
     pow: WarmPow08,
 }
@@ -88,8 +89,7 @@ pub(super) struct HCache {
 impl HCache {
     pub(super) fn new() -> HCache {
         HCache {
-            entries: [(f64::NAN, 0.0); 2],
-            next: 0,
+            last: (f64::NAN, 0.0),
             pow: WarmPow08::default(),
         }
     }
@@ -97,13 +97,12 @@ impl HCache {
     #[inline(always)]
     pub(super) fn get(&mut self, cfg: &Config, pr3: f64, speed_mps: f64) -> f64 {
         let v = speed_mps + cfg.convection.wind_mps;
-        if let Some(&(_, h)) = self.entries.iter().find(|(s, _)| *s == v) {
-            return h;
+        if self.last.0 == v {
+            return self.last.1;
         }
         let pow = &mut self.pow;
         let h = cfg.convection.h_out_with(v, pr3, |re| pow.pow08(re));
-        self.entries[self.next] = (v, h);
-        self.next ^= 1;
+        self.last = (v, h);
         h
     }
 }
