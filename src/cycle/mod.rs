@@ -71,6 +71,16 @@ impl Default for Segment {
     }
 }
 
+/// Speed and distance `tau` seconds into a segment that starts at `v0_mps` and `d0_m` with
+/// constant acceleration (speed linear between samples).
+#[inline(always)]
+fn along(v0_mps: f64, a_mps2: f64, d0_m: f64, tau: f64) -> (f64, f64) {
+    (
+        v0_mps + a_mps2 * tau,
+        d0_m + v0_mps * tau + 0.5 * a_mps2 * tau * tau,
+    )
+}
+
 /// Where the cycle is at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CycleSample {
@@ -156,18 +166,24 @@ impl Cycle {
     #[inline(always)]
     pub fn sample(&self, t_s: f64, hint: usize) -> CycleSample {
         if self.laps > 1 {
-            let pass = self.pass_s();
-            // Truncation is the floor here (t ≥ 0), without a libm call.
-            let k = if t_s < pass {
-                0
-            } else {
-                ((t_s / pass) as usize).min(self.laps - 1)
-            };
-            let mut s = self.sample_pass(t_s - k as f64 * pass, hint);
+            let k = self.lap_of(t_s);
+            let mut s = self.sample_pass(t_s - k as f64 * self.pass_s(), hint);
             s.distance_m += k as f64 * self.distance_m[self.distance_m.len() - 1];
             return s;
         }
         self.sample_pass(t_s, hint)
+    }
+
+    /// The lap (0-based) an instant falls in.
+    #[inline(always)]
+    fn lap_of(&self, t_s: f64) -> usize {
+        let pass = self.pass_s();
+        if self.laps == 1 || t_s < pass {
+            0
+        } else {
+            // Truncation is the floor here (t ≥ 0), without a libm call.
+            ((t_s / pass) as usize).min(self.laps - 1)
+        }
     }
 
     /// [`sample`](Self::sample) for a caller stepping forward that keeps `seg`: inside the
@@ -178,12 +194,11 @@ impl Cycle {
     pub fn sample_in(&self, t_s: f64, seg: &mut Segment) -> CycleSample {
         let tp = t_s - seg.lap_t0_s;
         if tp >= seg.lo_s && tp < seg.hi_s {
-            let tau = tp - seg.lo_s;
+            let (speed_mps, distance_m) = along(seg.v0_mps, seg.a_mps2, seg.d0_m, tp - seg.lo_s);
             return CycleSample {
-                speed_mps: seg.v0_mps + seg.a_mps2 * tau,
+                speed_mps,
                 accel_mps2: seg.a_mps2,
-                distance_m: (seg.d0_m + seg.v0_mps * tau + 0.5 * seg.a_mps2 * tau * tau)
-                    + seg.lap_d_m,
+                distance_m: distance_m + seg.lap_d_m,
                 grade: seg.grade,
                 index: seg.index,
                 pass_t_s: tp,
@@ -203,28 +218,17 @@ impl Cycle {
                 ..Segment::default()
             };
         }
-        // The lap exactly as `sample` finds it.
-        let pass = self.pass_s();
-        let k = if self.laps > 1 && t_s >= pass {
-            ((t_s / pass) as usize).min(self.laps - 1)
-        } else {
-            0
-        };
-        let (t0, t1) = (self.time_s[i], self.time_s[i + 1]);
-        let (v0, v1) = (self.speed_mps[i], self.speed_mps[i + 1]);
+        // The lap exactly as `sample` finds it; the rest from the sample itself.
+        let k = self.lap_of(t_s);
         Segment {
-            lap_t0_s: k as f64 * pass,
+            lap_t0_s: k as f64 * self.pass_s(),
             lap_d_m: k as f64 * self.distance_m[n - 1],
-            lo_s: t0,
-            hi_s: t1,
-            v0_mps: v0,
-            a_mps2: (v1 - v0) / (t1 - t0),
+            lo_s: self.time_s[i],
+            hi_s: self.time_s[i + 1],
+            v0_mps: self.speed_mps[i],
+            a_mps2: s.accel_mps2,
             d0_m: self.distance_m[i],
-            grade: if self.grade.is_empty() {
-                0.0
-            } else {
-                self.grade[i]
-            },
+            grade: s.grade,
             index: i,
         }
     }
@@ -253,11 +257,11 @@ impl Cycle {
         let (t0, t1) = (self.time_s[i], self.time_s[i + 1]);
         let (v0, v1) = (self.speed_mps[i], self.speed_mps[i + 1]);
         let a = (v1 - v0) / (t1 - t0);
-        let tau = t_s - t0;
+        let (speed_mps, distance_m) = along(v0, a, self.distance_m[i], t_s - t0);
         CycleSample {
-            speed_mps: v0 + a * tau,
+            speed_mps,
             accel_mps2: a,
-            distance_m: self.distance_m[i] + v0 * tau + 0.5 * a * tau * tau,
+            distance_m,
             grade: if self.grade.is_empty() {
                 0.0
             } else {
