@@ -153,14 +153,7 @@ impl Engine {
     #[inline(always)]
     fn sample_at(&mut self, t_s: f64) -> Kinematics {
         let s = self.cycle.sample_in(t_s, &mut self.segment);
-        // On a straight road the step needs only the heading (the position is for display).
-        let (yaw_rad, a_lat_mps2) = match self.route.straight_yaw() {
-            Some(yaw) => (yaw, 0.0),
-            None => {
-                let pose = self.route.pose(&self.cycle, &s, &mut self.track_hint);
-                (pose.yaw_rad, pose.a_lat_mps2)
-            }
-        };
+        let (yaw_rad, a_lat_mps2) = self.route.heading(&self.cycle, &s, &mut self.track_hint);
         Kinematics {
             t_s,
             speed_mps: s.speed_mps,

@@ -81,12 +81,16 @@ impl Route {
         }
     }
 
-    /// The heading of a straight road (where the pose needs no more than the distance).
+    /// Yaw and lateral acceleration at a cycle sample (what the step needs of the pose): on
+    /// a straight road without computing the position.
     #[inline(always)]
-    pub fn straight_yaw(&self) -> Option<f64> {
+    pub fn heading(&self, cycle: &Cycle, s: &CycleSample, hint: &mut usize) -> (f64, f64) {
         match self {
-            Route::Straight { yaw_rad, .. } => Some(*yaw_rad),
-            _ => None,
+            Route::Straight { yaw_rad, .. } => (*yaw_rad, 0.0),
+            _ => {
+                let p = self.pose(cycle, s, hint);
+                (p.yaw_rad, p.a_lat_mps2)
+            }
         }
     }
 
