@@ -1,7 +1,7 @@
 //! Fast fixed-decimal number formatting for traces: integer arithmetic written straight into
 //! the row, no allocation, identical bytes on every platform.
 
-const POW10: [f64; 10] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
+pub const POW10: [f64; 10] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
 
 /// Room one number may take: the longest fixed form (19 digits, point, sign) or the
 /// exponent form of a huge value.
@@ -64,7 +64,7 @@ fn put_digits(out: &mut [u8], mut n: u64, mut end: usize, count: usize) {
 /// byte (string order when stored little-endian): four lanes of two digits, then eight of
 /// one, by multiply-and-shift division inside a u64 (no lane overflows into the next).
 #[inline]
-fn eight_digits(n: u32) -> u64 {
+pub fn eight_digits(n: u32) -> u64 {
     let (hi, lo) = (n / 10_000, n % 10_000);
     let x = u64::from(hi) | (u64::from(lo) << 32);
     // Per 32-bit lane v < 10^4: v / 100 = (v · 5243) >> 19.
@@ -83,47 +83,99 @@ pub fn write_fixed(out: &mut [u8], v: f64, decimals: usize) -> usize {
     fixed(out, v, decimals.min(9))
 }
 
-/// [`write_fixed`] with the decimals known when compiling: the branches and shifts that
-/// depend on them fold away (a trace's columns each have their own).
-#[inline]
-pub fn write_fixed_const<const DECIMALS: usize>(out: &mut [u8], v: f64) -> usize {
-    fixed(out, v, DECIMALS)
-}
-
 #[inline(always)]
 fn fixed(out: &mut [u8], v: f64, decimals: usize) -> usize {
     let out: &mut [u8; MAX_LEN] = (&mut out[..MAX_LEN]).try_into().unwrap();
+    match short(v, decimals) {
+        Some(text) => text.put(out),
+        None => fixed_long(out, v, decimals),
+    }
+}
+
+/// A number of at most eight digits, ready to be stored: its digits as ASCII in string
+/// order (little-endian), where the point goes and its sign.
+#[derive(Clone, Copy)]
+pub struct Short {
+    digits: u64,
+    /// Digits before the point.
+    int: usize,
+    /// Digits in all.
+    len: usize,
+    /// Whether a point follows the integer digits.
+    point: bool,
+    neg: bool,
+}
+
+impl Short {
+    /// Store the text at the start of `out` (8-byte stores from registers: storing it in
+    /// two places never reads back bytes just stored piecewise, which stalls each time) and
+    /// return its length.
+    #[inline(always)]
+    pub fn put(self, out: &mut [u8; MAX_LEN]) -> usize {
+        let at = usize::from(self.neg);
+        out[0] = b'-';
+        out[at..at + 8].copy_from_slice(&self.digits.to_le_bytes());
+        if !self.point {
+            return at + self.len;
+        }
+        let int = self.int;
+        out[at + int] = b'.';
+        out[at + int + 1..at + int + 9].copy_from_slice(&(self.digits >> (8 * int)).to_le_bytes());
+        at + self.len + 1
+    }
+
+    /// The text of a number from its eight digits (`raw`: bytes 0..=9, most significant
+    /// in the lowest byte, as [`eight_digits`] gives them), how many of them lead as zeros
+    /// (0..=8), its decimals (0..=7) and sign. Shared by the scalar path and the AVX2 one,
+    /// which finds `raw` and `lead` four numbers at a time.
+    #[inline(always)]
+    pub fn from_digits(raw: u64, lead: u32, decimals: usize, neg: bool) -> Short {
+        let len = (8 - lead as usize).max(decimals + 1); // a digit before the point
+        Short {
+            digits: (raw | 0x3030_3030_3030_3030) >> (8 * (8 - len)),
+            int: len - decimals,
+            len,
+            point: decimals > 0,
+            neg,
+        }
+    }
+}
+
+/// [`write_fixed`]'s text as a [`Short`] for every value of at most eight digits (and
+/// decimals up to 7); `None` for the rest.
+#[inline(always)]
+pub fn short(v: f64, decimals: usize) -> Option<Short> {
+    let scaled = v * POW10[decimals];
+    if !scaled.is_finite() || scaled.abs() >= 9.0e18 {
+        return None;
+    }
+    let q = round_i64(scaled);
+    let n = q.unsigned_abs();
+    if n >= 100_000_000 || decimals > 7 {
+        return None;
+    }
+    // All eight digits at once; the leading zeros are dropped by a shift and the point let
+    // in by splitting the word when it is stored.
+    let raw = eight_digits(n as u32);
+    Some(Short::from_digits(
+        raw,
+        raw.trailing_zeros() / 8,
+        decimals,
+        q < 0,
+    ))
+}
+
+/// Values [`short`] does not take: nine or more digits, or not finite.
+#[cold]
+fn fixed_long(out: &mut [u8; MAX_LEN], v: f64, decimals: usize) -> usize {
     let scaled = v * POW10[decimals];
     if !scaled.is_finite() || scaled.abs() >= 9.0e18 {
         return write_special(out, v);
     }
     let q = round_i64(scaled);
-    let n = q.unsigned_abs();
     let neg = usize::from(q < 0);
     out[0] = b'-';
-    if n >= 100_000_000 || decimals > 7 {
-        return neg + write_long(&mut out[neg..], n, decimals);
-    }
-    // Up to eight digits: all of them at once, then the leading zeros dropped by a shift
-    // and the point let in by splitting the word (8-byte stores; `out` has the room).
-    let raw = eight_digits(n as u32);
-    let sig = if raw == 0 {
-        0
-    } else {
-        8 - raw.trailing_zeros() as usize / 8
-    };
-    let len = sig.max(decimals + 1); // at least one digit before the point
-    let digits = (raw | 0x3030_3030_3030_3030) >> (8 * (8 - len));
-    let at = neg;
-    if decimals == 0 {
-        out[at..at + 8].copy_from_slice(&digits.to_le_bytes());
-        return at + len;
-    }
-    let int = len - decimals;
-    out[at..at + 8].copy_from_slice(&digits.to_le_bytes());
-    out[at + int] = b'.';
-    out[at + int + 1..at + int + 9].copy_from_slice(&(digits >> (8 * int)).to_le_bytes());
-    at + len + 1
+    neg + write_long(&mut out[neg..], q.unsigned_abs(), decimals)
 }
 
 /// NaN, infinities and values too large for fixed point (the shortest exact form).

@@ -2,5 +2,6 @@
 //! number formatting they share.
 
 pub mod csv;
+pub mod digits_avx2;
 pub mod fmt;
 pub mod summary;
