@@ -9,7 +9,7 @@ use cabin::config::Config;
 use cabin::cycle;
 use cabin::engine::Engine;
 use cabin::play::{self, PlayOptions};
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -53,8 +53,17 @@ fn bench(c: &mut Criterion) {
             b.iter(|| play::run(&opts, &stop).unwrap().summary.t_cabin_final_c)
         });
         opts.out = Some(csv.clone());
+        // Each run writes a new trace, as a user's run does: the last run's file (still
+        // being written back to disk) is removed before the timing starts, so what is
+        // timed is this run and not the kernel discarding the one before.
         g.bench_function(format!("{label}/play+csv_1hz"), |b| {
-            b.iter(|| play::run(&opts, &stop).unwrap().rows)
+            b.iter_batched(
+                || {
+                    let _ = std::fs::remove_file(&csv);
+                },
+                |()| play::run(&opts, &stop).unwrap().rows,
+                BatchSize::PerIteration,
+            )
         });
     }
     g.finish();
