@@ -232,17 +232,39 @@ pub fn parse(name: &str, text: &str) -> Result<Cycle, CycleError> {
 /// Rows of two plain decimals (time and speed, `time_first` or not), scaled: `None` at the
 /// first row that is not that, or that the checks of `push_row` refuse.
 fn two_columns(body: &str, time_first: bool, ft: f64, fv: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-    let rows = body.len() / 4;
+    let b = body.as_bytes();
+    let rows = b.len() / 4;
     let (mut t, mut v) = (Vec::with_capacity(rows), Vec::with_capacity(rows));
-    for line in body.as_bytes().split(|&c| c == b'\n') {
-        let line = line.strip_suffix(b"\r").unwrap_or(line);
-        if line.iter().all(|c| matches!(c, b' ' | b'\t')) {
+    let mut i = 0;
+    // One pass over the bytes: a number, the comma, a number, the end of the line.
+    while i < b.len() {
+        let Some((x, after)) = decimal_at(b, i) else {
+            // Not a number: a blank line (spaces, tabs) is passed over.
+            let end = b[i..]
+                .iter()
+                .position(|&c| c == b'\n')
+                .map_or(b.len(), |p| i + p);
+            let line = &b[i..end];
+            let line = line.strip_suffix(b"\r").unwrap_or(line);
+            if !line.iter().all(|c| matches!(c, b' ' | b'\t')) {
+                return None;
+            }
+            i = end + 1;
             continue;
+        };
+        if b.get(after) != Some(&b',') {
+            return None;
         }
-        let comma = line.iter().position(|&c| c == b',')?;
-        let (a, b) = (&line[..comma], &line[comma + 1..]);
-        let (a, b) = (plain_decimal(a)?, plain_decimal(b)?);
-        let (ti, vi) = if time_first { (a, b) } else { (b, a) };
+        let (y, after) = decimal_at(b, after + 1)?;
+        // "\n", "\r\n", or the end of the text (with or without "\r").
+        i = match (b.get(after), b.get(after + 1)) {
+            (None, _) => after,
+            (Some(b'\n'), _) => after + 1,
+            (Some(b'\r'), None) => after + 1,
+            (Some(b'\r'), Some(b'\n')) => after + 2,
+            _ => return None,
+        };
+        let (ti, vi) = if time_first { (x, y) } else { (y, x) };
         if t.len() >= MAX_ROWS {
             return None;
         }
@@ -251,34 +273,43 @@ fn two_columns(body: &str, time_first: bool, ft: f64, fv: f64) -> Option<(Vec<f6
     Some((t, v))
 }
 
-/// A plain decimal (`123`, `-4.56`: at most 15 digits) read directly: the digits as an
-/// integer over a power of ten, one correctly rounded division, so exactly what `parse`
-/// gives (both operands are exact doubles). `None` for anything else, which `parse` reads.
-fn plain_decimal(b: &[u8]) -> Option<f64> {
-    const POW10: [f64; 16] = [
-        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-    ];
-    let (neg, b) = match b.first() {
-        Some(b'-') => (true, &b[1..]),
-        _ => (false, b),
-    };
+/// A plain decimal (as [`plain_decimal`] reads it) starting at `b[i]`, and where it ends;
+/// `None` when it has no digits or more than 15.
+fn decimal_at(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
+    let neg = b.get(i) == Some(&b'-');
+    i += usize::from(neg);
     let (mut m, mut digits, mut frac, mut point) = (0u64, 0usize, 0usize, false);
-    for &c in b {
+    while let Some(&c) = b.get(i) {
         match c {
             b'0'..=b'9' => {
-                m = m * 10 + u64::from(c - b'0');
+                m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
                 digits += 1;
                 frac += usize::from(point);
             }
             b'.' if !point => point = true,
-            _ => return None,
+            _ => break,
         }
+        i += 1;
     }
     if digits == 0 || digits > 15 {
         return None;
     }
-    let x = m as f64 / POW10[frac];
-    Some(if neg { -x } else { x })
+    let x = m as f64 / POW10_15[frac];
+    Some((if neg { -x } else { x }, i))
+}
+
+const POW10_15: [f64; 16] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+];
+
+/// A plain decimal (`123`, `-4.56`: at most 15 digits) read directly: the digits as an
+/// integer over a power of ten, one correctly rounded division, so exactly what `parse`
+/// gives (both operands are exact doubles). `None` for anything else, which `parse` reads.
+fn plain_decimal(b: &[u8]) -> Option<f64> {
+    match decimal_at(b, 0)? {
+        (x, end) if end == b.len() => Some(x),
+        _ => None,
+    }
 }
 
 fn push_row(
@@ -429,6 +460,25 @@ mod tests {
             let general = parse(name, &spaced).unwrap();
             assert_eq!(fast, general, "{name}");
             assert!(fast.time_s.len() > 100);
+        }
+        // Line ends and blank lines as the general reader takes them.
+        for (text, rows) in [
+            ("time_s,speed_mps\r\n0,0\r\n1,2.5\r\n2,3\r", 3),
+            ("time_s,speed_mps\n0,0\n\n  \t \n1,2.5\r\n \r\n2,-0\n\n", 3),
+            ("speed_mps,time_s\n0,0\n2.25,1\n3,2", 3),
+            ("time_s,speed_mps\n0,0\n1,.5\n2,5.\n3,0.000001\n", 4),
+        ] {
+            let fast = parse("e", text).unwrap();
+            let general = parse("e", &text.replace(',', ", ")).unwrap();
+            assert_eq!(fast, general, "{text:?}");
+            assert_eq!(fast.time_s.len(), rows);
+            // … and read on the fast path.
+            let body = &text[text.find('\n').unwrap() + 1..];
+            let time_first = text.starts_with("time");
+            assert!(
+                two_columns(body, time_first, 1.0, 1.0).is_some(),
+                "{text:?}"
+            );
         }
         // Out-of-the-ordinary rows fall back and are reported with their line.
         let e = parse("x", "time_s,speed_mps\n0,0\n1,-2\n").unwrap_err();
