@@ -80,11 +80,12 @@ pub struct Engine {
     pub totals: Totals,
     initial_energy_j: f64,
     /// Step with the AVX2 build of `advance` (the CPU has it).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide: bool,
 }
 
-/// Whether this CPU runs the AVX2 build of the step.
-fn wide_simd() -> bool {
+/// Whether this CPU runs the AVX2 builds (of the step, and of the trace rows).
+pub(crate) fn wide_simd() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2")

@@ -2,7 +2,9 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::digits_avx2::{Four, four};
-use super::fmt::{MAX_LEN, POW10, Short, short, write_fixed};
+use super::fmt::{MAX_LEN, short, write_fixed};
+#[cfg(target_arch = "x86_64")]
+use super::fmt::{POW10, Short};
 use crate::engine::Signals;
 use std::io::Write;
 
@@ -161,14 +163,17 @@ pub struct CsvWriter<W: Write> {
     last: Box<[Formatted; COLUMNS.len()]>,
     /// Rows are formatted four numbers at a time with AVX2 (no memo: it costs more than
     /// formatting the number again).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide: bool,
     pub rows: u64,
 }
 
 /// Columns rounded up to whole groups of four (the AVX2 path's lanes).
+#[cfg(target_arch = "x86_64")]
 const PADDED: usize = COLUMNS.len().next_multiple_of(4);
 
 /// Each column's decimals, and its scale 10^decimals, for the lanes (0 in the padding).
+#[cfg(target_arch = "x86_64")]
 const DECIMALS: [usize; PADDED] = {
     let mut d = [0; PADDED];
     let mut i = 0;
@@ -179,6 +184,7 @@ const DECIMALS: [usize; PADDED] = {
     }
     d
 };
+#[cfg(target_arch = "x86_64")]
 const SCALES: [f64; PADDED] = {
     let mut s = [1.0; PADDED];
     let mut i = 0;
@@ -247,7 +253,7 @@ impl<W: Write> CsvWriter<W> {
             w,
             row: Box::new([0; ROW_MAX]),
             last,
-            wide: cfg!(target_arch = "x86_64") && std::arch::is_x86_feature_detected!("avx2"),
+            wide: crate::engine::wide_simd(),
             rows: 0,
         })
     }

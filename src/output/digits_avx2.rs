@@ -2,7 +2,6 @@
 //! eight-digit split done in vector lanes, exactly as [`super::fmt::short`] does them one at
 //! a time (the same operations on the same values, so the same bytes; a test compares).
 
-#[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
 /// Four numbers' digits: each lane's eight digits (bytes 0..=9, most significant lowest),
@@ -23,7 +22,6 @@ pub struct Four {
 ///
 /// # Safety
 /// The CPU must have AVX2 (`is_x86_feature_detected!("avx2")`).
-#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub fn four(v: &[f64; 4], scale: &[f64; 4]) -> Four {
     // SAFETY: each array holds the four doubles read (unaligned loads).
@@ -81,7 +79,7 @@ pub fn four(v: &[f64; 4], scale: &[f64; 4]) -> Four {
     }
 }
 
-#[cfg(all(test, target_arch = "x86_64"))]
+#[cfg(test)]
 mod tests {
     use super::four;
     use crate::output::fmt::{POW10, eight_digits};
