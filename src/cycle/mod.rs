@@ -303,52 +303,65 @@ impl Cycle {
     }
 }
 
-/// The shipped cycles, embedded: (name, description, CSV text).
-pub const SHIPPED: [(&str, &str, &str); 9] = [
-    (
-        "udds",
-        "EPA UDDS (FTP-72), city",
-        include_str!("../../cycles/udds.csv"),
-    ),
-    (
+/// A shipped cycle: its name, description, CSV text, and its time and speed columns read
+/// from that text when compiling (loading it is a copy).
+pub struct Shipped {
+    pub name: &'static str,
+    pub about: &'static str,
+    pub text: &'static str,
+    pub time_s: &'static [f64],
+    pub speed_mps: &'static [f64],
+}
+
+macro_rules! shipped {
+    ($name:literal, $about:literal, $file:literal) => {{
+        const TEXT: &str = include_str!($file);
+        const ROWS: usize = read::shipped_rows(TEXT);
+        const COLUMNS: ([f64; ROWS], [f64; ROWS]) = read::shipped_columns::<ROWS>(TEXT);
+        Shipped {
+            name: $name,
+            about: $about,
+            text: TEXT,
+            time_s: &COLUMNS.0,
+            speed_mps: &COLUMNS.1,
+        }
+    }};
+}
+
+/// The shipped cycles, embedded.
+pub const SHIPPED: [Shipped; 9] = [
+    shipped!("udds", "EPA UDDS (FTP-72), city", "../../cycles/udds.csv"),
+    shipped!(
         "ftp75",
         "EPA FTP-75 (UDDS + first 505 s)",
-        include_str!("../../cycles/ftp75.csv"),
+        "../../cycles/ftp75.csv"
     ),
-    (
+    shipped!(
         "us06",
         "EPA US06 (SFTP), aggressive",
-        include_str!("../../cycles/us06.csv"),
+        "../../cycles/us06.csv"
     ),
-    (
-        "hwfet",
-        "EPA HWFET, highway",
-        include_str!("../../cycles/hwfet.csv"),
-    ),
-    (
-        "wltc3b",
-        "WLTC class 3b",
-        include_str!("../../cycles/wltc3b.csv"),
-    ),
-    (
+    shipped!("hwfet", "EPA HWFET, highway", "../../cycles/hwfet.csv"),
+    shipped!("wltc3b", "WLTC class 3b", "../../cycles/wltc3b.csv"),
+    shipped!(
         "artemis_urban",
         "CADC / Artemis urban",
-        include_str!("../../cycles/artemis_urban.csv"),
+        "../../cycles/artemis_urban.csv"
     ),
-    (
+    shipped!(
         "artemis_road",
         "CADC / Artemis rural road",
-        include_str!("../../cycles/artemis_road.csv"),
+        "../../cycles/artemis_road.csv"
     ),
-    (
+    shipped!(
         "artemis_motorway130",
         "CADC / Artemis motorway 130",
-        include_str!("../../cycles/artemis_motorway130.csv"),
+        "../../cycles/artemis_motorway130.csv"
     ),
-    (
+    shipped!(
         "artemis_motorway150",
         "CADC / Artemis motorway 150",
-        include_str!("../../cycles/artemis_motorway150.csv"),
+        "../../cycles/artemis_motorway150.csv"
     ),
 ];
 
@@ -357,7 +370,7 @@ pub const LAP_TOML: &str = include_str!("../../cycles/lap.toml");
 
 /// Names every `--cycle` accepts without a path, generated ones included.
 pub fn builtin_names() -> Vec<&'static str> {
-    let mut v: Vec<&str> = SHIPPED.iter().map(|s| s.0).collect();
+    let mut v: Vec<&str> = SHIPPED.iter().map(|s| s.name).collect();
     v.push("nedc");
     v.push("lap");
     v
@@ -366,8 +379,9 @@ pub fn builtin_names() -> Vec<&'static str> {
 /// Load a cycle by shipped name, by a name in the user's `cycles/` folder (`NAME.csv` or
 /// `NAME.txt`, e.g. the EPA's `sc03.txt`), or by path.
 pub fn load(spec: &str, cycles_dir: &Path) -> Result<Cycle, String> {
-    if let Some((name, _, text)) = SHIPPED.iter().find(|s| s.0 == spec) {
-        return read::parse(name, text).map_err(|e| e.to_string());
+    if let Some(s) = SHIPPED.iter().find(|s| s.name == spec) {
+        let (t, v) = (s.time_s.to_vec(), s.speed_mps.to_vec());
+        return read::finish(s.name, t, v, Vec::new(), None).map_err(|e| e.to_string());
     }
     match spec {
         "nedc" => return Ok(nedc::nedc()),

@@ -274,20 +274,22 @@ fn two_columns(body: &str, time_first: bool, ft: f64, fv: f64) -> Option<(Vec<f6
 }
 
 /// A plain decimal (as [`plain_decimal`] reads it) starting at `b[i]`, and where it ends;
-/// `None` when it has no digits or more than 15.
-fn decimal_at(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
-    let neg = b.get(i) == Some(&b'-');
-    i += usize::from(neg);
+/// `None` when it has no digits or more than 15. A `const fn`: the shipped traces are read
+/// with it when compiling.
+const fn decimal_at(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
+    let neg = i < b.len() && b[i] == b'-';
+    i += neg as usize;
     let (mut m, mut digits, mut frac, mut point) = (0u64, 0usize, 0usize, false);
-    while let Some(&c) = b.get(i) {
-        match c {
-            b'0'..=b'9' => {
-                m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
-                digits += 1;
-                frac += usize::from(point);
-            }
-            b'.' if !point => point = true,
-            _ => break,
+    while i < b.len() {
+        let c = b[i];
+        if c.is_ascii_digit() {
+            m = m.wrapping_mul(10).wrapping_add((c - b'0') as u64);
+            digits += 1;
+            frac += point as usize;
+        } else if c == b'.' && !point {
+            point = true;
+        } else {
+            break;
         }
         i += 1;
     }
@@ -296,6 +298,67 @@ fn decimal_at(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
     }
     let x = m as f64 / POW10_15[frac];
     Some((if neg { -x } else { x }, i))
+}
+
+/// Rows of a shipped trace (a header line, then one `time,speed` line each), counted when
+/// compiling.
+pub(crate) const fn shipped_rows(text: &str) -> usize {
+    let b = text.as_bytes();
+    let (mut i, mut rows, mut in_row) = (0, 0, false);
+    while b[i] != b'\n' {
+        i += 1;
+    }
+    i += 1;
+    while i < b.len() {
+        if b[i] == b'\n' {
+            in_row = false;
+        } else if !in_row {
+            in_row = true;
+            rows += 1;
+        }
+        i += 1;
+    }
+    rows
+}
+
+/// A shipped trace's time and speed columns read when compiling, as [`parse`] reads them
+/// at run time (the same digits over the same power of ten; a test compares): anything but
+/// `time,speed` rows of plain decimals, time rising and speed not negative, stops the build.
+pub(crate) const fn shipped_columns<const N: usize>(text: &str) -> ([f64; N], [f64; N]) {
+    let b = text.as_bytes();
+    let (mut t, mut v) = ([0.0; N], [0.0; N]);
+    let mut i = 0;
+    while b[i] != b'\n' {
+        i += 1;
+    }
+    i += 1;
+    let mut k = 0;
+    while k < N {
+        let Some((x, comma)) = decimal_at(b, i) else {
+            panic!("a shipped trace has a row that is not `time,speed`");
+        };
+        assert!(
+            b[comma] == b',',
+            "a shipped trace has a row that is not `time,speed`"
+        );
+        let Some((y, end)) = decimal_at(b, comma + 1) else {
+            panic!("a shipped trace has a row that is not `time,speed`");
+        };
+        assert!(
+            end == b.len() || b[end] == b'\n',
+            "a shipped trace has a third column"
+        );
+        assert!(
+            k == 0 || x > t[k - 1],
+            "a shipped trace's time does not rise"
+        );
+        assert!(x >= 0.0 && y >= 0.0, "a shipped trace has a negative value");
+        t[k] = x;
+        v[k] = y;
+        k += 1;
+        i = end + 1;
+    }
+    (t, v)
 }
 
 const POW10_15: [f64; 16] = [
@@ -348,7 +411,7 @@ fn push_row(
     Ok(())
 }
 
-fn finish(
+pub(crate) fn finish(
     name: &str,
     mut t: Vec<f64>,
     v: Vec<f64>,
@@ -453,13 +516,19 @@ mod tests {
     /// The two-column reader and the general one read the same cycle.
     #[test]
     fn two_column_rows_read_as_the_general_reader_does() {
-        for (name, _, text) in crate::cycle::SHIPPED.iter() {
+        for s in crate::cycle::SHIPPED.iter() {
             // A space after each comma sends every row to the general reader.
-            let spaced = text.replace(',', ", ");
-            let fast = parse(name, text).unwrap();
-            let general = parse(name, &spaced).unwrap();
-            assert_eq!(fast, general, "{name}");
+            let spaced = s.text.replace(',', ", ");
+            let fast = parse(s.name, s.text).unwrap();
+            let general = parse(s.name, &spaced).unwrap();
+            assert_eq!(fast, general, "{}", s.name);
             assert!(fast.time_s.len() > 100);
+            // The columns read when compiling are these, value for value.
+            let loaded = crate::cycle::load(s.name, std::path::Path::new("/nonexistent")).unwrap();
+            assert_eq!(loaded, fast, "{}", s.name);
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(s.time_s), bits(&fast.time_s), "{}", s.name);
+            assert_eq!(bits(s.speed_mps), bits(&fast.speed_mps), "{}", s.name);
         }
         // Line ends and blank lines as the general reader takes them.
         for (text, rows) in [
