@@ -141,15 +141,22 @@ impl Short {
     }
 }
 
-/// [`write_fixed`]'s text as a [`Short`] for every value of at most eight digits (and
-/// decimals up to 7); `None` for the rest.
+/// `v` in units of its last decimal, rounded half away from zero; `None` when it is not
+/// finite or too large for fixed point (written in exponent form instead).
 #[inline(always)]
-pub fn short(v: f64, decimals: usize) -> Option<Short> {
+fn scaled_rounded(v: f64, decimals: usize) -> Option<i64> {
     let scaled = v * POW10[decimals];
     if !scaled.is_finite() || scaled.abs() >= 9.0e18 {
         return None;
     }
-    let q = round_i64(scaled);
+    Some(round_i64(scaled))
+}
+
+/// [`write_fixed`]'s text as a [`Short`] for every value of at most eight digits (and
+/// decimals up to 7); `None` for the rest.
+#[inline(always)]
+pub fn short(v: f64, decimals: usize) -> Option<Short> {
+    let q = scaled_rounded(v, decimals)?;
     let n = q.unsigned_abs();
     if n >= 100_000_000 || decimals > 7 {
         return None;
@@ -168,11 +175,9 @@ pub fn short(v: f64, decimals: usize) -> Option<Short> {
 /// Values [`short`] does not take: nine or more digits, or not finite.
 #[cold]
 fn fixed_long(out: &mut [u8; MAX_LEN], v: f64, decimals: usize) -> usize {
-    let scaled = v * POW10[decimals];
-    if !scaled.is_finite() || scaled.abs() >= 9.0e18 {
+    let Some(q) = scaled_rounded(v, decimals) else {
         return write_special(out, v);
-    }
-    let q = round_i64(scaled);
+    };
     let neg = usize::from(q < 0);
     out[0] = b'-';
     neg + write_long(&mut out[neg..], q.unsigned_abs(), decimals)
