@@ -155,7 +155,7 @@ pub fn run_observed(
 
     while !engine.finished() {
         let t = engine.steps() as f64 * dt;
-        while next_event < script.events.len() && script.events[next_event].time_s <= t + 1e-9 * dt
+        while next_event < script.events.len() && event_due(script.events[next_event].time_s, t, dt)
         {
             let ev = &script.events[next_event];
             engine
@@ -276,6 +276,15 @@ pub fn run_observed(
     })
 }
 
+/// How far past a step's time an event still counts as due at it, in steps (the event's
+/// time written in a script need not be a float multiple of dt).
+const EVENT_TOL_STEPS: f64 = 1e-9;
+
+/// Whether a script event at `event_s` is due at a step starting at `t_s`.
+fn event_due(event_s: f64, t_s: f64, dt: f64) -> bool {
+    event_s <= t_s + EVENT_TOL_STEPS * dt
+}
+
 /// How many steps from step `s` can run back to back: no row is due after any but the last
 /// (when rows are taken), no script event is due before any but the first, and they stay
 /// inside one 64-step block (the stop, pace and progress checks come after its last step).
@@ -283,8 +292,8 @@ fn run_length(s: u64, dt: f64, event_s: Option<f64>, rows: Option<&RowClock>) ->
     let mut end = (s | 0x3F) + 1;
     if let Some(e) = event_s {
         // The first step the event is due before (the loop's own test).
-        let due = |m: u64| e <= m as f64 * dt + 1e-9 * dt;
-        end = first_true(s + 1, end, (e - 1e-9 * dt) / dt, due);
+        let due = |m: u64| event_due(e, m as f64 * dt, dt);
+        end = first_true(s + 1, end, e / dt - EVENT_TOL_STEPS, due);
     }
     if let Some(r) = rows {
         // The first step a row follows, and that step included.
@@ -358,7 +367,7 @@ mod tests {
             let mut n = 1;
             while s + n < block_end {
                 let next = s + n;
-                if ev.is_some_and(|e| e <= next as f64 * dt + 1e-9 * dt)
+                if ev.is_some_and(|e| event_due(e, next as f64 * dt, dt))
                     || rows.is_some_and(|r| r.due((next - 1) as f64 * dt))
                 {
                     break;
