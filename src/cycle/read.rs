@@ -300,15 +300,20 @@ const fn decimal_at(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
     Some((if neg { -x } else { x }, i))
 }
 
+/// Where a shipped trace's rows start: after its header line.
+const fn after_header(b: &[u8]) -> usize {
+    let mut i = 0;
+    while b[i] != b'\n' {
+        i += 1;
+    }
+    i + 1
+}
+
 /// Rows of a shipped trace (a header line, then one `time,speed` line each), counted when
 /// compiling.
 pub(crate) const fn shipped_rows(text: &str) -> usize {
     let b = text.as_bytes();
-    let (mut i, mut rows, mut in_row) = (0, 0, false);
-    while b[i] != b'\n' {
-        i += 1;
-    }
-    i += 1;
+    let (mut i, mut rows, mut in_row) = (after_header(b), 0, false);
     while i < b.len() {
         if b[i] == b'\n' {
             in_row = false;
@@ -327,11 +332,7 @@ pub(crate) const fn shipped_rows(text: &str) -> usize {
 pub(crate) const fn shipped_columns<const N: usize>(text: &str) -> ([f64; N], [f64; N]) {
     let b = text.as_bytes();
     let (mut t, mut v) = ([0.0; N], [0.0; N]);
-    let mut i = 0;
-    while b[i] != b'\n' {
-        i += 1;
-    }
-    i += 1;
+    let mut i = after_header(b);
     let mut k = 0;
     while k < N {
         let Some((x, comma)) = decimal_at(b, i) else {
