@@ -100,6 +100,23 @@ fn inputs<'a>(opts: &'a PlayOptions, cycle_file: &'a Option<PathBuf>) -> Vec<(&'
     v
 }
 
+/// The file of run `n` of a session writing to `path`: `path` itself for the first, then
+/// `t-2.csv`, `t-3.csv`, … beside it (the workbench's restarts, a multi-run replay).
+pub fn numbered(path: &Path, n: usize) -> PathBuf {
+    if n <= 1 {
+        return path.to_path_buf();
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = match path.extension() {
+        Some(e) => format!("{stem}-{n}.{}", e.to_string_lossy()),
+        None => format!("{stem}-{n}"),
+    };
+    path.with_file_name(name)
+}
+
 /// The file `--cycle` names, when it is a file (not a shipped or generated cycle).
 pub fn cycle_file(spec: &str, cycles_dir: &Path) -> Option<PathBuf> {
     if cycle::builtin_names().contains(&spec) {

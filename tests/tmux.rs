@@ -207,3 +207,43 @@ fn a_hang_up_keeps_the_trace_and_the_recording() {
     assert!(rec.contains("hvac.ac = false"), "{rec}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `tui --out t.csv`, a restart, quit: the first run's rows stay in t.csv, the second run's
+/// are in t-2.csv, and the note after the terminal is back names both (issue 24: the trace
+/// was the header alone).
+#[test]
+fn a_restart_keeps_the_trace_in_numbered_files() {
+    let dir = std::env::temp_dir().join(format!("cabin-tmux-restart-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let t = Tmux::new(
+        "restart",
+        &format!(
+            "cd {} && {} tui --cycle udds --out t.csv 2>err.txt; echo CABIN-EXITED-$?; \
+             cat err.txt; sleep 30",
+            dir.display(),
+            bin()
+        ),
+    );
+    t.wait("the workbench", |s| s.contains("heat balance"));
+    assert!(crate::common::wait_for_lines(&dir.join("t.csv"), 1));
+    sleep(Duration::from_millis(2500));
+    t.keys("R");
+    t.wait("the restart", |s| s.contains("t-2.csv"));
+    sleep(Duration::from_millis(2500));
+    t.keys("q");
+    let after = t.wait("the exit", |s| s.contains("CABIN-EXITED-0"));
+    let first = std::fs::read_to_string(dir.join("t.csv")).unwrap();
+    let second = std::fs::read_to_string(dir.join("t-2.csv")).unwrap();
+    assert!(crate::common::whole_rows(&first) >= 2, "{first}");
+    assert!(crate::common::whole_rows(&second) >= 2, "{second}");
+    // Both start at 0 s: two runs, not one cut in two.
+    for csv in [&first, &second] {
+        assert!(csv.lines().nth(1).unwrap().starts_with("0.00,"), "{csv}");
+    }
+    assert!(
+        after.contains("t.csv (run 1:") && after.contains("t-2.csv (run 2:"),
+        "{after}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -309,3 +309,84 @@ fn a_recording_started_mid_session_replays_the_session() {
         std::fs::read(&replay_csv).unwrap()
     );
 }
+
+/// A restart and a new cycle keep every run's trace: the first run's rows stay in the
+/// `--out` file (whole, flushed, the same rows `play` gives up to where it was left), each
+/// later run goes to a numbered file beside it (`live-2.csv`, `live-3.csv`), the same bytes
+/// `play` writes for that run, and the status line and the closing note name them.
+#[test]
+fn restart_and_new_cycle_keep_every_trace() {
+    let dir = tmp("tui-restart-trace");
+    let live = dir.join("live.csv");
+    let mut a = app();
+    a.stream_csv(&live, 1.0).unwrap();
+    for _ in 0..345 {
+        a.step_once();
+    }
+    a.handle(Action::Restart);
+    assert!(a.status.contains("live-2.csv"), "{}", a.status);
+    while a.step_once() {}
+    // Run 3: another cycle, from the picker, cut short by quitting.
+    a.handle(Action::PickCycle);
+    let (names, _) = a.picker.clone().unwrap();
+    let row = names.iter().position(|n| n == "udds").unwrap();
+    a.picker.as_mut().unwrap().1 = row;
+    a.handle(Action::Confirm);
+    assert_eq!(a.cycle_name, "udds");
+    assert!(a.status.contains("live-3.csv"), "{}", a.status);
+    for _ in 0..100 {
+        a.step_once();
+    }
+    a.close().unwrap();
+
+    let play_lap = dir.join("play.csv");
+    replay_plain("lap", &play_lap);
+    let whole = std::fs::read_to_string(&play_lap).unwrap();
+    let first = std::fs::read_to_string(&live).unwrap();
+    // Steps 0..345: rows at 0 … 34 s, the header first.
+    assert_eq!(crate::common::whole_rows(&first), 35);
+    assert!(whole.starts_with(&first), "run 1 is not play's first rows");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("live-2.csv")).unwrap(),
+        whole
+    );
+    let third = std::fs::read_to_string(dir.join("live-3.csv")).unwrap();
+    assert_eq!(crate::common::whole_rows(&third), 10);
+    let play_udds = dir.join("udds.csv");
+    replay_plain("udds", &play_udds);
+    assert!(
+        std::fs::read_to_string(&play_udds)
+            .unwrap()
+            .starts_with(&third)
+    );
+    let note = a.outputs_note().unwrap();
+    for want in [
+        "live.csv (run 1: 35 rows, partial: lap to 34.5 s of 112 s)",
+        "live-2.csv (run 2: 113 rows, complete)",
+        "live-3.csv (run 3: 10 rows, partial: udds to 10.0 s of 1369 s)",
+    ] {
+        assert!(note.contains(want), "`{want}` not in {note}");
+    }
+}
+
+/// `play --cycle CYCLE --out OUT` with the defaults.
+fn replay_plain(cycle: &str, out: &Path) {
+    let opts = cabin::play::PlayOptions {
+        cycle: cycle.into(),
+        out: Some(out.to_path_buf()),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    cabin::play::run(&opts, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+}
+
+/// After a restart the summary's wall time is the new run's, not the session's.
+#[test]
+fn a_restart_starts_the_wall_clock_over() {
+    let mut a = app();
+    std::thread::sleep(std::time::Duration::from_millis(400));
+    a.handle(Action::Restart);
+    while a.step_once() {}
+    let wall = a.summary.as_ref().unwrap().wall_s;
+    assert!(wall < 0.4, "{wall} s: counted from the launch");
+}

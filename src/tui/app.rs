@@ -93,6 +93,13 @@ pub struct App {
     pub record_path: Option<PathBuf>,
     csv: Option<CsvWriter<File>>,
     rows: RowClock,
+    /// `--out` and its rate: each run (a restart, a new cycle) gets a file of its own,
+    /// numbered from the second (`t.csv`, `t-2.csv`, …), so none is lost or overwritten.
+    csv_out: Option<(PathBuf, f64)>,
+    /// The traces written so far and how each ended, for the note at the end.
+    pub traces: Vec<String>,
+    /// The run of the session: 1, then one more on each restart or cycle change.
+    pub run: usize,
     pub status: String,
     /// When the status line was set: it gives way to the keys after a while.
     status_at: Option<Instant>,
@@ -135,6 +142,9 @@ impl App {
             record_path: None,
             csv: None,
             rows: RowClock::new(1.0, 0.1),
+            csv_out: None,
+            traces: Vec::new(),
+            run: 1,
             status: String::new(),
             status_at: None,
             summary: None,
@@ -195,7 +205,67 @@ impl App {
     pub fn stream_csv(&mut self, path: &Path, rate_hz: f64) -> Result<(), String> {
         self.rows = RowClock::checked("--rate", rate_hz, self.engine.dt_s())?;
         self.csv = Some(CsvWriter::create("--out", path)?);
+        self.csv_out = Some((path.to_path_buf(), rate_hz));
         Ok(())
+    }
+
+    /// The trace file of the current run.
+    pub fn trace_path(&self) -> Option<PathBuf> {
+        self.csv_out
+            .as_ref()
+            .map(|(p, _)| crate::play::numbered(p, self.run))
+    }
+
+    /// Close the current run's trace (flushed, its rows counted in the note), saying how it
+    /// ended: `complete` at the cycle's end, else at the time it was left.
+    fn close_trace(&mut self) -> Result<(), String> {
+        let Some(mut w) = self.csv.take() else {
+            return Ok(());
+        };
+        let path = self.trace_path().unwrap_or_default();
+        let flushed = w.flush();
+        let rows = w.rows_written();
+        let how = if self.engine.finished() {
+            "complete".to_string()
+        } else {
+            format!(
+                "partial: {} to {:.1} s of {:.0} s",
+                self.cycle_name,
+                self.engine.time_s(),
+                self.engine.end_s()
+            )
+        };
+        self.traces.push(format!(
+            "{} (run {}: {rows} rows, {how})",
+            path.display(),
+            self.run
+        ));
+        flushed.map_err(|e| {
+            format!(
+                "--out {}: {e} (the trace has its first {rows} rows)",
+                path.display()
+            )
+        })
+    }
+
+    /// Open the trace of a new run beside the first (`t-2.csv` for run 2).
+    fn reopen_trace(&mut self) -> Result<(), String> {
+        let Some((_, rate)) = self.csv_out.clone() else {
+            return Ok(());
+        };
+        let path = self.trace_path().unwrap_or_default();
+        self.rows = RowClock::checked("--rate", rate, self.engine.dt_s())?;
+        self.csv = Some(CsvWriter::create("--out", &path)?);
+        Ok(())
+    }
+
+    /// What the session wrote, for after the terminal is back: the traces when there were
+    /// several runs (one alone is where `--out` said).
+    pub fn outputs_note(&self) -> Option<String> {
+        (self.traces.len() > 1).then(|| {
+            let list: Vec<String> = self.traces.iter().map(|t| format!("  {t}")).collect();
+            format!("traces, one file per run:\n{}", list.join("\n"))
+        })
     }
 
     /// Record settings changes to a script file (`--record`), from the start.
@@ -546,15 +616,7 @@ impl App {
     /// Flush what is being written (on every way out).
     pub fn close(&mut self) -> Result<(), String> {
         // Each output is closed even when another fails.
-        let csv = match self.csv.as_mut() {
-            Some(w) => w.flush().map_err(|e| {
-                format!(
-                    "--out: {e} (the trace has its first {} rows)",
-                    w.rows_written()
-                )
-            }),
-            None => Ok(()),
-        };
+        let csv = self.close_trace();
         let recording = if self.recording {
             self.save_recording().map(|_| ())
         } else {
@@ -590,6 +652,10 @@ impl App {
         let keep = changed_settings(&self.base_cfg.model_params(), self.engine.params());
         match Engine::new(self.base_cfg.clone(), cycle) {
             Ok(mut e) => {
+                // The run that ends keeps its trace (flushed, noted); the new one gets its
+                // own file.
+                let closed = self.close_trace();
+                self.run += 1;
                 self.recorded.clear();
                 for s in &keep {
                     if e.apply(s).is_ok() {
@@ -606,9 +672,9 @@ impl App {
                 self.history.clear();
                 self.summary = None;
                 self.scroll = 0;
-                self.csv = None;
+                self.started = Instant::now();
                 self.sample();
-                self.say(if keep.is_empty() {
+                let mut msg = if keep.is_empty() {
                     format!("restarted {}", self.cycle_name)
                 } else {
                     format!(
@@ -616,7 +682,17 @@ impl App {
                         self.cycle_name,
                         keep.len()
                     )
-                });
+                };
+                if self.csv_out.is_some() {
+                    match closed.and_then(|_| self.reopen_trace()) {
+                        Ok(()) => {
+                            let p = self.trace_path().unwrap_or_default();
+                            msg = format!("{msg}; trace of run {} → {}", self.run, p.display());
+                        }
+                        Err(e) => msg = format!("{msg}; {e}"),
+                    }
+                }
+                self.say(msg);
                 if let Err(e) = self.open_mirror() {
                     self.say(e);
                 }

@@ -122,6 +122,11 @@ pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
         let _ = ratatui::try_restore();
     }
     let closed = app.close();
+    if !stop.hung_up()
+        && let Some(note) = app.outputs_note()
+    {
+        crate::output::stdio::warn(&note);
+    }
     match result {
         Ok(r) => r.map(|_| ()).and(closed),
         Err(panic) => std::panic::resume_unwind(panic),
