@@ -14,13 +14,16 @@ use toml::Value;
 /// `--set`'s help for each command: where its values go among the command's own settings.
 pub mod set_help {
     pub const PLAY: &str = "Override one key, e.g. `--set ambient.t_c=35`; repeatable, the \
-        last wins; applied after the --config files, before the --script's timed changes. \
+        last wins; applied after the --config files and the --climate preset, before the \
+        --script's timed changes. \
         `cabin keys` lists every key with its unit, range and default";
     pub const TUI: &str = "Override one key, e.g. `--set ambient.t_c=35`; repeatable, the \
-        last wins; applied after the --config files, as the session starts (the dashboard \
+        last wins; applied after the --config files and the --climate preset, as the session \
+        starts (the dashboard \
         changes what it shows from there). `cabin keys` lists every key";
     pub const COMPARE: &str = "Override one key for every variant, e.g. `--set ambient.t_c=35`; \
-        repeatable; applied after the --config files, before each variant's own --a/--b/\
+        repeatable; applied after the --config files and the --climate preset, before each \
+        variant's own --a/--b/\
         --variant settings (which win). `cabin keys` lists every key";
     pub const SWEEP: &str = "Override one key for every run, e.g. `--set control.mode=auto`; \
         repeatable; applied after the --config files, before the run's --climate preset and \
@@ -466,7 +469,8 @@ pub fn listing(prefix: Option<&str>) -> String {
     if prefix.is_none_or(|p| "climates".starts_with(p) || p.starts_with("climates")) {
         let _ = writeln!(
             o,
-            "\nClimates: `--climate NAME` in sweep, `climate=NAME` in validation cases; add your \
+            "\nClimates: `--climate NAME` in play, tui, compare and sweep, `climate=NAME` in \
+             validation cases; add your \
              own as [climates.NAME] in a config file, any of the keys above."
         );
         let cfg = Config::default();
@@ -594,5 +598,64 @@ mod tests {
             Allowed::Range { .. }
         ));
         assert!(get("sim.dt_s").note.contains("fixed step"));
+    }
+}
+
+/// The candidate closest to `word` by edits (insert, delete, change, swap two neighbours),
+/// when it is close enough to be a typo of it: at most a third of its letters, at least one.
+pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let most = (word.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edits(word, c), c))
+        .filter(|(d, _)| *d <= most)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// Edits from `a` to `b`: inserts, deletes, changes and swaps of neighbours (optimal string
+/// alignment), by characters.
+fn edits(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let w = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * w];
+    for i in 0..=a.len() {
+        for j in 0..=b.len() {
+            d[i * w + j] = if i == 0 || j == 0 {
+                i + j
+            } else {
+                let change = usize::from(a[i - 1] != b[j - 1]);
+                let mut best = (d[(i - 1) * w + j] + 1)
+                    .min(d[i * w + j - 1] + 1)
+                    .min(d[(i - 1) * w + j - 1] + change);
+                if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                    best = best.min(d[(i - 2) * w + j - 2] + 1);
+                }
+                best
+            };
+        }
+    }
+    d[a.len() * w + b.len()]
+}
+
+#[cfg(test)]
+mod nearest_tests {
+    use super::*;
+
+    #[test]
+    fn typos_find_their_word() {
+        let live = crate::settings::LIVE_KEYS;
+        assert_eq!(nearest("hvac.recric", live), Some("hvac.recirc"));
+        assert_eq!(nearest("hvac.fan_kg", live), Some("hvac.fan_kg_s"));
+        assert_eq!(nearest("contrl.mode", live), Some("control.mode"));
+        assert_eq!(nearest("vehicle.mass_kg", live), None);
+        assert_eq!(
+            nearest("phoenix_juli", ["phoenix_july", "mild_spring"]),
+            Some("phoenix_july")
+        );
+        assert_eq!(edits("ab", "ba"), 1);
+        assert_eq!(edits("kitten", "sitting"), 3);
+        assert_eq!(edits("", "abc"), 3);
     }
 }

@@ -33,9 +33,14 @@ struct ConfigArgs {
     sets: Vec<String>,
 }
 
-/// A weather file along the run (sets `weather.file` and `weather.start`, after the `--set`s).
+/// Where and when: a named climate (before the `--set`s), a weather file along the run (sets
+/// `weather.file` and `weather.start`, after the `--set`s).
 #[derive(Args)]
 struct WeatherArgs {
+    /// A climate preset from `[climates]` (`cabin keys climates` lists them, e.g.
+    /// `minneapolis_january`): its air and sun over the config files, under the `--set`s.
+    #[arg(long, value_name = "NAME")]
+    climate: Option<String>,
     /// Weather file (EnergyPlus EPW or NREL TMY3 CSV): the outdoor air, wind and sun follow it.
     #[arg(long, value_name = "FILE")]
     weather: Option<String>,
@@ -346,6 +351,7 @@ fn run(cli: Cli) -> Result<ExitCode, Fail> {
             let opts = TuiOptions {
                 cycle,
                 configs: cfg.config,
+                climate: weather.climate,
                 sets: cfg.sets,
                 record,
                 out,
@@ -380,6 +386,12 @@ fn run(cli: Cli) -> Result<ExitCode, Fail> {
         }) => {
             use cabin::report::compare::{self, CompareOptions, Variant};
             cfg.sets.extend(weather.sets());
+            if let Some(name) = &weather.climate {
+                // The preset under the --sets (and so under each variant's own settings).
+                let mut sets = play::climate_sets(&cfg.config, &cfg.sets, name)?;
+                sets.append(&mut cfg.sets);
+                cfg.sets = sets;
+            }
             let mut vs = Vec::new();
             if a.is_some() || b.is_some() {
                 vs.push(Variant::parse("A", a.as_deref().unwrap_or(""))?);
@@ -632,6 +644,7 @@ fn run(cli: Cli) -> Result<ExitCode, Fail> {
             let opts = PlayOptions {
                 cycle,
                 configs: cfg.config,
+                climate: weather.climate,
                 sets: cfg.sets,
                 script,
                 out: trace,

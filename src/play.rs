@@ -17,6 +17,9 @@ use std::time::{Duration, Instant};
 pub struct PlayOptions {
     pub cycle: String,
     pub configs: Vec<PathBuf>,
+    /// `--climate NAME`: a preset from `[climates]`, applied after the config files and
+    /// before the `--set`s.
+    pub climate: Option<String>,
     pub sets: Vec<String>,
     pub script: Option<PathBuf>,
     pub out: Option<PathBuf>,
@@ -37,6 +40,7 @@ impl Default for PlayOptions {
         Self {
             cycle: "lap".into(),
             configs: Vec::new(),
+            climate: None,
             sets: Vec::new(),
             script: None,
             out: None,
@@ -61,6 +65,46 @@ pub fn build_config(files: &[PathBuf], sets: &[String]) -> Result<Config, String
         b.set(s)?;
     }
     b.build()
+}
+
+/// Build a config from files, a climate preset (`--climate`) and `--set`s, in that order:
+/// the preset's keys override the files, a `--set` overrides the preset.
+pub fn build_config_in(
+    files: &[PathBuf],
+    climate: Option<&str>,
+    sets: &[String],
+) -> Result<Config, String> {
+    match climate {
+        None => build_config(files, sets),
+        Some(name) => {
+            let mut all = climate_sets(files, sets, name)?;
+            all.extend(sets.iter().cloned());
+            build_config(files, &all)
+        }
+    }
+}
+
+/// The `KEY=VALUE`s of climate preset `name` from `[climates]`: the shipped ones and any a
+/// config file (or a `--set climates.NAME.KEY=…`) adds.
+pub fn climate_sets(files: &[PathBuf], sets: &[String], name: &str) -> Result<Vec<String>, String> {
+    let cfg = build_config(files, sets)?;
+    let Some(preset) = cfg.climates.get(name) else {
+        let known: Vec<&str> = cfg.climates.keys().map(String::as_str).collect();
+        let near = crate::cli::nearest(name, known.iter().copied())
+            .map(|n| format!("did you mean `{n}`? "))
+            .unwrap_or_default();
+        return Err(format!(
+            "--climate {name}: unknown climate; {near}presets in [climates]: {} (`cabin keys \
+             climates` lists them; add your own as [climates.NAME] in a config file)",
+            known.join(", ")
+        ));
+    };
+    let mut leaves = Vec::new();
+    crate::config::flatten("", preset, &mut leaves);
+    Ok(leaves
+        .into_iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect())
 }
 
 use crate::check::shown;
@@ -177,7 +221,7 @@ pub fn run_observed(
     mut observe: Option<&mut dyn FnMut(&crate::engine::Signals)>,
 ) -> Result<PlayResult, String> {
     check_flags(opts)?;
-    let cfg = build_config(&opts.configs, &opts.sets)?;
+    let cfg = build_config_in(&opts.configs, opts.climate.as_deref(), &opts.sets)?;
     let cycle = load_cycle(&opts.cycle, &opts.cycles_dir, opts.repeat)?;
     let script_name = opts
         .script

@@ -485,3 +485,99 @@ fn duplicate_key_bindings_are_rejected() {
         &["tui.keys.warp", "no such action"],
     );
 }
+
+/// `--climate NAME` on play and compare is its preset's keys given as `--set`s (written out
+/// here from config.rs's `minneapolis_january`), after the config files and under the
+/// user's own `--set`s; an unknown name is refused with the nearest preset and the list.
+#[test]
+fn climate_presets_on_play_and_compare() {
+    let d = tmp("climate");
+    let preset = [
+        "ambient.t_c=-15.0",
+        "ambient.rh=0.7",
+        "sun.latitude_deg=44.88",
+        "sun.longitude_deg=-93.22",
+        "sun.utc_offset_h=-6.0",
+        "sun.day_of_year=15",
+        "sun.clock_time_h=8.5",
+        "sun.tau_b=0.334",
+        "sun.tau_d=2.455",
+    ];
+    let mut by_hand = vec!["play", "--cycle", "lap", "-q", "--out", "hand.csv"];
+    for s in &preset {
+        by_hand.extend(["--set", s]);
+    }
+    by_hand.extend(["--set", "hvac.heat=0.5"]);
+    let o = cabin(&d, &by_hand);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // A config file under the preset: its ambient.t_c is the preset's to override.
+    fs::write(d.join("c.toml"), "[ambient]\nt_c = 30.0\n").unwrap();
+    let o = cabin(
+        &d,
+        &[
+            "play",
+            "--cycle",
+            "lap",
+            "-q",
+            "--config",
+            "c.toml",
+            "--climate",
+            "minneapolis_january",
+            "--set",
+            "hvac.heat=0.5",
+            "--out",
+            "named.csv",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let hand = fs::read(d.join("hand.csv")).unwrap();
+    assert!(hand == fs::read(d.join("named.csv")).unwrap());
+    // A --set wins over the preset.
+    let o = cabin(
+        &d,
+        &[
+            "play",
+            "--cycle",
+            "lap",
+            "--climate",
+            "minneapolis_january",
+            "--set",
+            "ambient.t_c=-20",
+            "-q",
+            "--summary",
+            "s.json",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+    assert_eq!(s["t_amb_c"], -20.0);
+    // compare: every variant under the preset.
+    let o = cabin(
+        &d,
+        &[
+            "compare",
+            "--cycle",
+            "lap",
+            "--climate",
+            "minneapolis_january",
+            "--a",
+            "hvac.heat=0.5",
+            "--b",
+            "hvac.heat=1",
+            "--out",
+            "cmp",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a = fs::read(d.join("cmp/A.csv")).unwrap();
+    assert!(a == hand, "variant A is not the preset's run");
+    let o = cabin(&d, &["play", "--climate", "minneapolis_januar", "-q"]);
+    fails_with(
+        &o,
+        &[
+            "--climate minneapolis_januar: unknown climate; did you mean `minneapolis_january`?",
+            "phoenix_july",
+        ],
+    );
+}

@@ -25,6 +25,8 @@ pub const FRAME: Duration = Duration::from_nanos(33_333_333);
 pub struct TuiOptions {
     pub cycle: String,
     pub configs: Vec<PathBuf>,
+    /// `--climate NAME`: a preset from `[climates]`, between the config files and the sets.
+    pub climate: Option<String>,
     pub sets: Vec<String>,
     pub record: Option<PathBuf>,
     pub out: Option<PathBuf>,
@@ -38,7 +40,7 @@ pub struct TuiOptions {
 /// the recording are flushed on every way out; the terminal is restored, except after a
 /// hang-up, when nothing is written to it (it is gone; `stop` then says SIGHUP).
 pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
-    let cfg = crate::play::build_config(&opts.configs, &opts.sets)?;
+    let cfg = crate::play::build_config_in(&opts.configs, opts.climate.as_deref(), &opts.sets)?;
     let keys = Keymap::new(&cfg.tui.keys)?;
     let cycle = crate::play::load_cycle(&opts.cycle, &opts.cycles_dir, 1)?;
     let mut mirror = cfg.rerun.clone();
