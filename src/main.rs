@@ -95,25 +95,28 @@ enum Cmd {
     /// Run a drive cycle headless: CSV trace, JSON summary, table on stdout.
     #[command(mut_arg("sets", |a| a.help(cabin::cli::set_help::PLAY)))]
     Play {
-        /// Cycle name (`cabin cycles` lists them) or a path to a CSV/EPA text/track file.
-        #[arg(long, default_value = "lap")]
-        cycle: String,
+        /// Cycle name (`cabin cycles` lists them) or a path to a CSV/EPA text/track file
+        /// (default: lap, or the cycles a recorded --script names).
+        #[arg(long)]
+        cycle: Option<String>,
         #[command(flatten)]
         cfg: ConfigArgs,
         #[command(flatten)]
         weather: WeatherArgs,
-        /// TOML timeline of settings changes at simulated times.
+        /// TOML timeline of settings changes at simulated times, or a workbench recording
+        /// (`tui --record`, `w`), which replays its whole session on its own: its cycles,
+        /// config files, climate and --sets, each restart and cycle change.
         #[arg(long)]
         script: Option<PathBuf>,
-        /// Write the trace as CSV (streamed).
+        /// Write the trace as CSV (streamed); a session's later runs beside it (t-2.csv, …).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Write the summary as JSON.
         #[arg(long)]
         summary: Option<PathBuf>,
-        /// CSV rows per simulated second.
-        #[arg(long, default_value_t = 1.0)]
-        rate: f64,
+        /// CSV rows per simulated second (default 1, or a recording's).
+        #[arg(long)]
+        rate: Option<f64>,
         /// Drive the cycle this many times back to back.
         #[arg(long, default_value_t = 1)]
         repeat: usize,
@@ -642,33 +645,40 @@ fn run(cli: Cli) -> Result<ExitCode, Fail> {
             // marked as interrupted.
             let stop = Stop::on_signals();
             let opts = PlayOptions {
-                cycle,
+                cycle: cycle.clone().unwrap_or_else(|| "lap".into()),
                 configs: cfg.config,
                 climate: weather.climate,
                 sets: cfg.sets,
                 script,
                 out: trace,
                 summary,
-                rate_hz: rate,
+                rate_hz: rate.unwrap_or(1.0),
                 repeat,
                 pace,
                 progress: !quiet,
                 cycles_dir,
                 rerun,
+                ..Default::default()
             };
-            let r = play::run(&opts, stop.flag())?;
-            if r.interrupted {
-                warn(&format!(
-                    "stopped by {} at {:.1} s; the outputs cover the part that ran",
-                    stop.describe(),
-                    r.summary.duration_s
-                ));
-            }
-            if !quiet {
-                out(&cabin::output::summary::table(&r.summary))?;
-            }
-            if r.interrupted {
-                return Ok(ExitCode::from(stop.exit_code()));
+            let plan = play::replay_plan(&opts, cycle.as_deref(), rate)?;
+            for run in &plan {
+                if !run.heading.is_empty() {
+                    warn(&run.heading);
+                }
+                let r = play::run(&run.opts, stop.flag())?;
+                if r.interrupted {
+                    warn(&format!(
+                        "stopped by {} at {:.1} s; the outputs cover the part that ran",
+                        stop.describe(),
+                        r.summary.duration_s
+                    ));
+                }
+                if !quiet {
+                    out(&cabin::output::summary::table(&r.summary))?;
+                }
+                if r.interrupted {
+                    return Ok(ExitCode::from(stop.exit_code()));
+                }
             }
             Ok(ExitCode::SUCCESS)
         }

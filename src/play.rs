@@ -7,7 +7,7 @@ use crate::engine::{Engine, Summary};
 use crate::mirror::Mirror;
 use crate::output::csv::{CsvWriter, RowClock};
 use crate::output::summary::Ending;
-use crate::script::Script;
+use crate::script::{Run, Script};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -22,6 +22,9 @@ pub struct PlayOptions {
     pub climate: Option<String>,
     pub sets: Vec<String>,
     pub script: Option<PathBuf>,
+    /// Which run of the script plays (a recorded session has one per start, restart or
+    /// cycle change; [`replay_plan`] makes the options of each).
+    pub script_run: usize,
     pub out: Option<PathBuf>,
     pub summary: Option<PathBuf>,
     /// CSV rows per simulated second.
@@ -43,6 +46,7 @@ impl Default for PlayOptions {
             climate: None,
             sets: Vec::new(),
             script: None,
+            script_run: 0,
             out: None,
             summary: None,
             rate_hz: 1.0,
@@ -161,6 +165,100 @@ pub fn numbered(path: &Path, n: usize) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// One run of a replay: what it is (empty for a plain run) and its options.
+pub struct PlannedRun {
+    pub heading: String,
+    pub opts: PlayOptions,
+}
+
+/// The runs `opts` plays. A plain run or timeline is one, on `opts`' cycle. A recorded
+/// session (its `--script` names its runs' cycles) is one per run, each on its cycle, over
+/// the session's config files, climate and `--set`s (the command line's come after them),
+/// at the session's `--rate` unless `rate` is given, with outputs numbered from the second
+/// run (`t.csv`, `t-2.csv`, … as the workbench wrote them). `cycle` is `--cycle` when given:
+/// it must be the recorded one. A configuration that is not the recorded one is warned of.
+pub fn replay_plan(
+    opts: &PlayOptions,
+    cycle: Option<&str>,
+    rate: Option<f64>,
+) -> Result<Vec<PlannedRun>, String> {
+    let plain = || {
+        Ok(vec![PlannedRun {
+            heading: String::new(),
+            opts: opts.clone(),
+        }])
+    };
+    let Some(path) = &opts.script else {
+        return plain();
+    };
+    let script = Script::load(path)?;
+    if script.runs.iter().all(|r| r.cycle.is_none()) {
+        return plain();
+    }
+    let name = path.display();
+    let h = script.session.clone().unwrap_or_default();
+    let n = script.runs.len();
+    let mut plan = Vec::new();
+    for (i, r) in script.runs.iter().enumerate() {
+        let recorded = r.cycle.clone().unwrap_or_default();
+        if let Some(c) = cycle
+            && c != recorded
+        {
+            return Err(format!(
+                "--cycle {c}: {name} records run {} on `{recorded}`; leave --cycle out to \
+                 replay the session",
+                i + 1
+            ));
+        }
+        let mut o = opts.clone();
+        o.cycle = recorded.clone();
+        o.configs = h.config.iter().map(PathBuf::from).collect();
+        o.configs.extend(opts.configs.iter().cloned());
+        o.climate = opts.climate.clone().or_else(|| h.climate.clone());
+        o.sets = h.set.clone();
+        o.sets.extend(opts.sets.iter().cloned());
+        if rate.is_none()
+            && let Some(r) = h.rate
+        {
+            o.rate_hz = r;
+        }
+        o.script_run = i;
+        let mut heading = String::new();
+        if n > 1 {
+            o.out = o.out.map(|p| numbered(&p, i + 1));
+            o.summary = o.summary.map(|p| numbered(&p, i + 1));
+            o.rerun = o.rerun.map(|m| match m.strip_prefix("save=") {
+                Some(f) => format!("save={}", numbered(Path::new(f), i + 1).display()),
+                None => m,
+            });
+            heading = format!("run {} of {n} ({}): {recorded}", i + 1, r.began);
+        }
+        if let Some(u) = r.until_s {
+            if !heading.is_empty() {
+                heading.push_str("; ");
+            }
+            heading.push_str(&format!(
+                "left at {} s in the session, and here: the outputs stop there",
+                shown(u)
+            ));
+        }
+        plan.push(PlannedRun { heading, opts: o });
+    }
+    if let (Some(id), Some(first)) = (&h.config_id, plan.first()) {
+        let o = &first.opts;
+        let now =
+            crate::script::config_id(&build_config_in(&o.configs, o.climate.as_deref(), &o.sets)?);
+        if now != *id {
+            crate::output::stdio::warn(&format!(
+                "warning: {name}: the configuration is not the session's (config_id {now}, \
+                 recorded {id}): a --config file changed, a flag was added, or cabin's \
+                 defaults differ; the replay runs it but will not reproduce the session"
+            ));
+        }
+    }
+    Ok(plan)
+}
+
 /// The file `--cycle` names, when it is a file (not a shipped or generated cycle).
 pub fn cycle_file(spec: &str, cycles_dir: &Path) -> Option<PathBuf> {
     if cycle::builtin_names().contains(&spec) {
@@ -231,11 +329,20 @@ pub fn run_observed(
     let script = match &opts.script {
         Some(p) => {
             let s = Script::load(p)?;
-            s.check(&script_name, &cfg)?;
-            s
+            let run = s.runs.get(opts.script_run).cloned().ok_or_else(|| {
+                format!(
+                    "{script_name}: no run {} (it has {})",
+                    opts.script_run + 1,
+                    s.runs.len()
+                )
+            })?;
+            run.check(&script_name, &cfg)?;
+            run
         }
-        None => Script::default(),
+        None => Run::default(),
     };
+    // A recorded run left before the cycle's end stops where it was left.
+    let until_steps = script.until_s.map(|u| (u / cfg.sim.dt_s).round() as u64);
     if let Some(e) = script.events.iter().find(|e| e.time_s > cycle.duration_s()) {
         crate::output::stdio::warn(&format!(
             "warning: {script_name}: line {}: time_s = {} is after the cycle's end ({} s); \
@@ -307,7 +414,7 @@ pub fn run_observed(
     let progress = opts.progress && std::io::stderr().is_terminal() && engine.end_s() / dt > 2e5;
     let mut last_progress = Instant::now();
 
-    'run: while !engine.finished() {
+    'run: while !engine.finished() && until_steps.is_none_or(|u| engine.steps() < u) {
         let t = engine.steps() as f64 * dt;
         while next_event < script.events.len() && event_due(script.events[next_event].time_s, t, dt)
         {
@@ -330,7 +437,8 @@ pub fn run_observed(
             1
         } else {
             let ev_s = script.events.get(next_event).map(|e| e.time_s);
-            run_length(engine.steps(), dt, ev_s, wants_rows.then_some(&rows))
+            let n = run_length(engine.steps(), dt, ev_s, wants_rows.then_some(&rows));
+            until_steps.map_or(n, |u| n.min(u - engine.steps()))
         };
         engine.advance_by(n);
         // The start of the last step run (what its signals show).
@@ -385,7 +493,7 @@ pub fn run_observed(
             }
         }
     }
-    if !interrupted && failure.is_none() {
+    if !interrupted && failure.is_none() && engine.finished() {
         // The final instant, so the trace ends at the cycle's end.
         let s = engine.signals();
         if rows.take(s.time_s) {

@@ -10,6 +10,31 @@
 //! hvac.fan_kg_s = 0.1
 //! control.mode = "auto"
 //! ```
+//!
+//! A recorded session also says what it ran on, so `play --script` alone replays it: the
+//! config files, climate and `--set`s, the configuration's identity, and each run — the
+//! first, then one per restart or cycle change — with its cycle and its own changes (times
+//! from the run's start):
+//!
+//! ```toml
+//! [session]
+//! config = ["my.toml"]
+//! climate = "minneapolis_january"
+//! set = ["hvac.heat=0.5"]
+//! config_id = "8c1f0e9a4b7d2c35"
+//!
+//! [[run]]
+//! cycle = "lap"
+//! began = "start"
+//!
+//! [[run.at]]
+//! time_s = 13.7
+//! hvac.ac = false
+//!
+//! [[run]]
+//! cycle = "udds"
+//! began = "new cycle"
+//! ```
 
 use crate::check::{Lines, plain_key, shown, toml_error};
 use crate::config::flatten;
@@ -29,15 +54,74 @@ pub struct Event {
     pub line: usize,
 }
 
-/// Changes in time order (stable: same-time changes apply in the order written).
+/// A script: the changes of one run, or a recorded session of several runs.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Script {
+    /// What a recording says of its session (none in a hand-written timeline).
+    pub session: Option<Session>,
+    /// The runs: one for a plain timeline (its cycle given on the command line), one per
+    /// start, restart or cycle change for a recording. Never empty once parsed.
+    pub runs: Vec<Run>,
+}
+
+/// One run of a script.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Run {
+    /// The cycle it ran (a recording's runs each name theirs).
+    pub cycle: Option<String>,
+    /// How it began: `start`, `restart` or `new cycle`.
+    pub began: String,
+    /// Where it was left, s from its start, when that was before the cycle's end (a
+    /// restart, a cycle change or quitting mid-cycle): a replay stops there too.
+    pub until_s: Option<f64>,
+    /// Changes in time order from the run's start (stable: same-time changes apply in the
+    /// order written).
     pub events: Vec<Event>,
+}
+
+/// Where a recorded session ran: what `play` needs besides the runs to reproduce it.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Session {
+    /// The `--config` files, in order, as given.
+    #[serde(default)]
+    pub config: Vec<String>,
+    /// The `--climate` preset.
+    pub climate: Option<String>,
+    /// The `--set`s (with `--weather`/`--start` as theirs), in order.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// The configuration's identity ([`config_id`]): a replay built differently says so.
+    pub config_id: Option<String>,
+    /// The `--rate` of the session's `--out`, so a replay's trace has the same rows.
+    pub rate: Option<f64>,
+}
+
+/// The identity of a configuration: FNV-1a of every value it holds (its `Debug` text, which
+/// prints each number exactly), the same on every machine.
+pub fn config_id(cfg: &crate::config::Config) -> String {
+    let mut h = crate::report::shard::Fnv::default();
+    h.bytes(format!("{cfg:?}").as_bytes());
+    h.hex()
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ScriptFile {
+    #[serde(default)]
+    at: Vec<Spanned<Table>>,
+    session: Option<Session>,
+    #[serde(default)]
+    run: Vec<RunFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RunFile {
+    cycle: String,
+    #[serde(default)]
+    began: Option<String>,
+    until_s: Option<f64>,
     #[serde(default)]
     at: Vec<Spanned<Table>>,
 }
@@ -54,18 +138,27 @@ impl KeyLines {
         let mut blocks = Vec::new();
         let mut keys = std::collections::HashMap::new();
         let mut section = String::new();
+        // Whether the lines are inside a block (not `[session]` or a `[[run]]` header).
+        let mut inside = false;
         for (i, raw) in text.lines().enumerate() {
             let line = raw.split('#').next().unwrap_or("").trim();
             if line.starts_with("[[") {
-                if plain_key(line.trim_matches(['[', ']'])) == "at" {
+                let name = plain_key(line.trim_matches(['[', ']']));
+                inside = name == "at" || name == "run.at";
+                if inside {
                     blocks.push(i + 1);
                 }
                 section.clear();
             } else if line.starts_with('[') {
-                // A sub-table of the block: `[at.hvac]` holds `hvac.*`.
+                // A sub-table of the block: `[at.hvac]` (`[run.at.hvac]`) holds `hvac.*`.
                 let name = plain_key(line.trim_matches(['[', ']']));
-                section = name.strip_prefix("at.").unwrap_or(&name).to_string();
+                let sub = name
+                    .strip_prefix("at.")
+                    .or_else(|| name.strip_prefix("run.at."));
+                inside = inside && sub.is_some();
+                section = sub.unwrap_or(&name).to_string();
             } else if let Some((k, _)) = line.split_once('=')
+                && inside
                 && let Some(&block) = blocks.last()
             {
                 let k = plain_key(k);
@@ -93,8 +186,72 @@ impl Script {
         let f: ScriptFile = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
         let lines = Lines::new(text);
         let key_lines = KeyLines::new(text);
+        if f.run.is_empty() {
+            if f.session.is_some() {
+                return Err(format!(
+                    "{file}: a [session] needs its runs: [[run]] blocks with `cycle`, each \
+                     followed by its [[run.at]] changes"
+                ));
+            }
+            let events = Self::blocks(file, f.at, &lines, &key_lines)?;
+            return Ok(Script {
+                session: None,
+                runs: vec![Run {
+                    cycle: None,
+                    began: "start".into(),
+                    until_s: None,
+                    events,
+                }],
+            });
+        }
+        if !f.at.is_empty() {
+            return Err(format!(
+                "{file}: top-level [[at]] blocks beside [[run]]s: put each change under its \
+                 run, as [[run.at]]"
+            ));
+        }
+        let mut runs = Vec::new();
+        for (i, r) in f.run.into_iter().enumerate() {
+            let began = r
+                .began
+                .unwrap_or_else(|| if i == 0 { "start" } else { "restart" }.to_string());
+            if !["start", "restart", "new cycle"].contains(&began.as_str()) {
+                return Err(format!(
+                    "{file}: run {}: began = {began:?}: one of \"start\", \"restart\", \"new cycle\"",
+                    i + 1
+                ));
+            }
+            if let Some(u) = r.until_s
+                && !(u.is_finite() && u >= 0.0)
+            {
+                return Err(format!(
+                    "{file}: run {}: until_s = {} must be ≥ 0",
+                    i + 1,
+                    shown(u)
+                ));
+            }
+            runs.push(Run {
+                cycle: Some(r.cycle),
+                began,
+                until_s: r.until_s,
+                events: Self::blocks(file, r.at, &lines, &key_lines)?,
+            });
+        }
+        Ok(Script {
+            session: f.session,
+            runs,
+        })
+    }
+
+    /// The changes of `[[at]]` blocks, in time order.
+    fn blocks(
+        file: &str,
+        at: Vec<Spanned<Table>>,
+        lines: &Lines,
+        key_lines: &KeyLines,
+    ) -> Result<Vec<Event>, String> {
         let mut events = Vec::new();
-        for block in f.at {
+        for block in at {
             // The block's `[[at]]` header: the span starts at its first key.
             let first = lines.of(block.span().start);
             let line = key_lines.block_of(first).unwrap_or(first);
@@ -132,8 +289,10 @@ impl Script {
                     .get(&(line, key.clone()))
                     .copied()
                     .unwrap_or(line);
-                let setting = Setting::parse(&key, &value)
-                    .map_err(|m| format!("{file}: line {kline}: {m}"))?;
+                let setting = Setting::parse(&key, &value).map_err(|m| {
+                    let m = unknown_key(&key).unwrap_or(m);
+                    format!("{file}: line {kline}: {m}")
+                })?;
                 events.push(Event {
                     time_s: time,
                     setting,
@@ -142,11 +301,43 @@ impl Script {
             }
         }
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-        Ok(Script { events })
+        Ok(events)
+    }
+
+    /// A plain timeline: one run's changes (sorted by time here).
+    pub fn of_events(mut events: Vec<Event>) -> Script {
+        events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        Script {
+            session: None,
+            runs: vec![Run {
+                cycle: None,
+                began: "start".into(),
+                until_s: None,
+                events,
+            }],
+        }
+    }
+
+    /// The first run's changes (all of a plain timeline's).
+    pub fn events(&self) -> &[Event] {
+        self.runs
+            .first()
+            .map(|r| r.events.as_slice())
+            .unwrap_or(&[])
     }
 
     /// Dry-run every change, in order, on a copy of the run's model parameters, so an
     /// out-of-range value stops the run before it starts, naming its line.
+    pub fn check(&self, file: &str, cfg: &crate::config::Config) -> Result<(), String> {
+        for r in &self.runs {
+            r.check(file, cfg)?;
+        }
+        Ok(())
+    }
+}
+
+impl Run {
+    /// [`Script::check`] for one run.
     pub fn check(&self, file: &str, cfg: &crate::config::Config) -> Result<(), String> {
         let mut c = cfg.model_params();
         for e in &self.events {
@@ -156,25 +347,100 @@ impl Script {
         }
         Ok(())
     }
+}
 
+impl Script {
     pub fn load(path: &std::path::Path) -> Result<Script, String> {
         let text = crate::check::read_text(path, MAX_SCRIPT_BYTES)?;
         Script::parse(&path.display().to_string(), &text)
     }
 
-    /// The script as TOML, one `[[at]]` block per change, readable by [`Script::parse`].
+    /// The script as TOML, one `[[at]]` block per change, readable by [`Script::parse`]: a
+    /// plain timeline as `[[at]]`s, a session as its `[session]` and `[[run]]`s.
     pub fn to_toml(&self) -> String {
-        let mut s = String::from("# cabin settings timeline (play --script)\n");
-        for e in &self.events {
+        let block = |s: &mut String, head: &str, e: &Event| {
             s.push_str(&format!(
-                "\n[[at]]\ntime_s = {}\n{} = {}\n",
+                "\n[[{head}]]\ntime_s = {}\n{} = {}\n",
                 Value::Float(e.time_s),
                 e.setting.key(),
                 e.setting.value_toml()
             ));
+        };
+        let plain = self.session.is_none()
+            && self.runs.len() <= 1
+            && self.runs.iter().all(|r| r.cycle.is_none());
+        if plain {
+            let mut s = String::from("# cabin settings timeline (play --script)\n");
+            for e in self.events() {
+                block(&mut s, "at", e);
+            }
+            return s;
+        }
+        let q = |x: &str| Value::String(x.to_string()).to_string();
+        let list = |v: &[String]| {
+            let items: Vec<String> = v.iter().map(|x| q(x)).collect();
+            format!("[{}]", items.join(", "))
+        };
+        let mut s = String::from(
+            "# cabin session: where it ran, then each run (a restart or a new cycle starts\n\
+             # one) with its settings changes at simulated times from the run's start.\n\
+             # Replay: cabin play --script THIS_FILE [--out trace.csv]\n",
+        );
+        if let Some(h) = &self.session {
+            s.push_str("\n[session]\n");
+            s.push_str(&format!("config = {}\n", list(&h.config)));
+            if let Some(c) = &h.climate {
+                s.push_str(&format!("climate = {}\n", q(c)));
+            }
+            s.push_str(&format!("set = {}\n", list(&h.set)));
+            if let Some(id) = &h.config_id {
+                s.push_str(&format!("config_id = {}\n", q(id)));
+            }
+            if let Some(r) = h.rate {
+                s.push_str(&format!("rate = {}\n", Value::Float(r)));
+            }
+        }
+        for r in &self.runs {
+            s.push_str(&format!(
+                "\n[[run]]\ncycle = {}\nbegan = {}\n",
+                q(r.cycle.as_deref().unwrap_or("lap")),
+                q(&r.began)
+            ));
+            if let Some(u) = r.until_s {
+                s.push_str(&format!("until_s = {}\n", Value::Float(u)));
+            }
+            for e in &r.events {
+                block(&mut s, "run.at", e);
+            }
         }
         s
     }
+}
+
+/// What to say of a key no config has: "unknown", with the live key (or else any key) it is
+/// nearest to; `None` for a key the config knows (it just cannot change during a run).
+fn unknown_key(key: &str) -> Option<String> {
+    use crate::config::{Config, OPTIONAL_KEYS, flatten};
+    let mut all = Vec::new();
+    flatten("", &Config::default_table(), &mut all);
+    let mut known: Vec<String> = all.into_iter().map(|(k, _)| k).collect();
+    known.extend(OPTIONAL_KEYS.iter().map(|k| k.to_string()));
+    if known.iter().any(|k| k == key)
+        || key.starts_with("climates.")
+        || key.starts_with("tui.keys.")
+    {
+        return None;
+    }
+    let live = crate::settings::LIVE_KEYS;
+    let near = crate::cli::nearest(key, live)
+        .or_else(|| crate::cli::nearest(key, known.iter().map(String::as_str)));
+    Some(match near {
+        Some(n) => format!("unknown key `{key}`; did you mean `{n}`?"),
+        None => format!(
+            "unknown key `{key}`; the keys that can change during a run: {}",
+            live.join(", ")
+        ),
+    })
 }
 
 #[cfg(test)]
@@ -185,21 +451,111 @@ mod tests {
     fn parse_sort_and_write_back() {
         let text = "[[at]]\ntime_s = 300\nhvac.fan_kg_s = 0.1\ncontrol.mode = \"auto\"\n\n[[at]]\ntime_s = 120.0\n\"hvac.recirc\" = true\n";
         let s = Script::parse("s.toml", text).unwrap();
-        assert_eq!(s.events.len(), 3);
-        assert_eq!(s.events[0].time_s, 120.0);
-        assert_eq!(s.events[0].setting, Setting::Recirc(true));
-        assert_eq!(s.events[0].line, 8);
+        assert_eq!(s.events().len(), 3);
+        assert_eq!(s.events()[0].time_s, 120.0);
+        assert_eq!(s.events()[0].setting, Setting::Recirc(true));
+        assert_eq!(s.events()[0].line, 8);
         let again = Script::parse("again", &s.to_toml()).unwrap();
         assert_eq!(
             again
-                .events
+                .events()
                 .iter()
                 .map(|e| (e.time_s, e.setting))
                 .collect::<Vec<_>>(),
-            s.events
+            s.events()
                 .iter()
                 .map(|e| (e.time_s, e.setting))
                 .collect::<Vec<_>>()
+        );
+    }
+
+    /// A recorded session reads back as written: its header, its runs in order with their
+    /// cycles and beginnings, each run's changes with their own lines.
+    #[test]
+    fn sessions_round_trip() {
+        let s = Script {
+            session: Some(Session {
+                config: vec!["my.toml".into()],
+                climate: Some("mild_spring".into()),
+                set: vec!["hvac.heat=0.5".into(), "weather.file=\"a b.epw\"".into()],
+                config_id: Some("0123456789abcdef".into()),
+                rate: Some(2.5),
+            }),
+            runs: vec![
+                Run {
+                    cycle: Some("lap".into()),
+                    began: "start".into(),
+                    until_s: Some(34.5),
+                    events: vec![Event {
+                        time_s: 13.7,
+                        setting: Setting::Ac(false),
+                        line: 0,
+                    }],
+                },
+                Run {
+                    cycle: Some("lap".into()),
+                    began: "restart".into(),
+                    until_s: None,
+                    events: Vec::new(),
+                },
+                Run {
+                    cycle: Some("udds".into()),
+                    began: "new cycle".into(),
+                    until_s: Some(10.0),
+                    events: vec![Event {
+                        time_s: 0.0,
+                        setting: Setting::Fan(0.07),
+                        line: 0,
+                    }],
+                },
+            ],
+        };
+        let text = s.to_toml();
+        let back = Script::parse("s.toml", &text).unwrap();
+        assert_eq!(back.session, s.session);
+        assert_eq!(back.runs.len(), 3);
+        for (b, r) in back.runs.iter().zip(&s.runs) {
+            assert_eq!(
+                (&b.cycle, &b.began, b.until_s),
+                (&r.cycle, &r.began, r.until_s)
+            );
+            let plain = |v: &[Event]| v.iter().map(|e| (e.time_s, e.setting)).collect::<Vec<_>>();
+            assert_eq!(plain(&b.events), plain(&r.events));
+        }
+        let line = back.runs[2].events[0].line;
+        assert_eq!(
+            text.lines().nth(line - 1),
+            Some("hvac.fan_kg_s = 0.07"),
+            "{text}"
+        );
+        // A session's runs are [[run]]s; a loose [[at]] beside them is refused.
+        let e = Script::parse(
+            "s.toml",
+            "[[at]]\ntime_s = 1\nhvac.ac = true\n[[run]]\ncycle = \"lap\"\n",
+        )
+        .unwrap_err();
+        assert!(e.contains("[[run.at]]"), "{e}");
+    }
+
+    /// A key no config has is a typo, and the message names the nearest live key; a config
+    /// key that cannot change during a run says so.
+    #[test]
+    fn unknown_keys_say_the_nearest() {
+        let e = Script::parse("s.toml", "[[at]]\ntime_s = 1\nhvac.recric = true\n").unwrap_err();
+        assert_eq!(
+            e,
+            "s.toml: line 3: unknown key `hvac.recric`; did you mean `hvac.recirc`?"
+        );
+        let e =
+            Script::parse("s.toml", "[[at]]\ntime_s = 1\nvehicle.mass_kg = 1500\n").unwrap_err();
+        assert!(
+            e.contains("`vehicle.mass_kg` cannot change during a run"),
+            "{e}"
+        );
+        let e = Script::parse("s.toml", "[[at]]\ntime_s = 1\nvehicle.mas_kg = 1500\n").unwrap_err();
+        assert!(
+            e.contains("unknown key `vehicle.mas_kg`; did you mean `vehicle.mass_kg`?"),
+            "{e}"
         );
     }
 
@@ -269,7 +625,7 @@ mod tests {
             }
         }
         let s = Script::parse("s.toml", &text).unwrap();
-        let got: Vec<(f64, usize)> = s.events.iter().map(|e| (e.time_s, e.line)).collect();
+        let got: Vec<(f64, usize)> = s.events().iter().map(|e| (e.time_s, e.line)).collect();
         assert_eq!(got, want);
     }
 }

@@ -581,3 +581,16 @@ fn climate_presets_on_play_and_compare() {
         ],
     );
 }
+
+/// A typo in a script key is named as one, with the key meant (issue 24: it said "cannot
+/// change during a run").
+#[test]
+fn a_script_key_typo_names_the_key_meant() {
+    let d = tmp("script-typo");
+    fs::write(d.join("s.toml"), "[[at]]\ntime_s = 5\nhvac.recric = true\n").unwrap();
+    let o = cabin(&d, &["play", "--script", "s.toml", "-q"]);
+    fails_with(
+        &o,
+        &["s.toml: line 3: unknown key `hvac.recric`; did you mean `hvac.recirc`?"],
+    );
+}

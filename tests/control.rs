@@ -100,7 +100,7 @@ fn soak_off_then_drive_auto_by_script() {
     )
     .unwrap();
     let mut e = Engine::new(cfg, cycle::load("park:600+sc03", Path::new(".")).unwrap()).unwrap();
-    let mut events = script.events.iter().peekable();
+    let mut events = script.events().iter().peekable();
     let mut blower_before = 0.0;
     while !e.finished() {
         while let Some(ev) = events.next_if(|ev| ev.time_s <= e.time_s() + 1e-9) {

@@ -284,22 +284,21 @@ proptest! {
     fn scripts_round_trip(
         events in prop::collection::vec((prop_oneof![0.0..1e6f64, prop::num::f64::POSITIVE], setting()), 1..40),
     ) {
-        let mut s = Script {
-            events: events
+        let s = Script::of_events(
+            events
                 .into_iter()
                 .map(|(time_s, setting)| Event { time_s, setting, line: 0 })
                 .collect(),
-        };
-        s.events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        );
         let text = s.to_toml();
         let back = Script::parse("r.toml", &text).map_err(TestCaseError::fail)?;
         let key = |s: &Script| -> Vec<(u64, String)> {
             // Bits for numbers (-0.0 and 0.0 differ), the Debug text for the setting.
-            s.events.iter().map(|e| (e.time_s.to_bits(), format!("{:?}", e.setting))).collect()
+            s.events().iter().map(|e| (e.time_s.to_bits(), format!("{:?}", e.setting))).collect()
         };
         prop_assert_eq!(key(&back), key(&s));
         // Each change's line is where its key stands in the text.
-        for e in &back.events {
+        for e in back.events() {
             let line = text.lines().nth(e.line - 1).unwrap_or("");
             let want = format!("{} = ", e.setting.key());
             prop_assert!(line.starts_with(&want), "line {}: {:?}", e.line, line);

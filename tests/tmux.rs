@@ -232,7 +232,10 @@ fn a_restart_keeps_the_trace_in_numbered_files() {
     t.wait("the restart", |s| s.contains("t-2.csv"));
     sleep(Duration::from_millis(2500));
     t.keys("q");
-    let after = t.wait("the exit", |s| s.contains("CABIN-EXITED-0"));
+    // The note is printed after the exit status, by `cat`.
+    let after = t.wait("the exit and the note", |s| {
+        s.contains("CABIN-EXITED-0") && s.contains("t-2.csv (run 2:")
+    });
     let first = std::fs::read_to_string(dir.join("t.csv")).unwrap();
     let second = std::fs::read_to_string(dir.join("t-2.csv")).unwrap();
     assert!(crate::common::whole_rows(&first) >= 2, "{first}");
@@ -241,9 +244,89 @@ fn a_restart_keeps_the_trace_in_numbered_files() {
     for csv in [&first, &second] {
         assert!(csv.lines().nth(1).unwrap().starts_with("0.00,"), "{csv}");
     }
-    assert!(
-        after.contains("t.csv (run 1:") && after.contains("t-2.csv (run 2:"),
-        "{after}"
+    assert!(after.contains("t.csv (run 1:"), "{after}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A session of three runs — the start, a restart, another cycle — with a climate, a --set
+/// and keys in each, recorded with `w` (a cabin-session.toml already there is kept, the
+/// recording goes to cabin-session-2.toml and the status line says so): `cabin play
+/// --script` with nothing else replays every run byte for byte as the live traces have it.
+#[test]
+fn a_recorded_session_replays_itself() {
+    let dir = std::env::temp_dir().join(format!("cabin-tmux-session-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("cabin-session.toml"), "# someone's\n").unwrap();
+    let t = Tmux::new(
+        "session",
+        &format!(
+            "cd {} && {} tui --cycle udds --climate mild_spring --set hvac.heat=0.3 \
+             --out t.csv --rate 2; echo CABIN-EXITED-$?; sleep 30",
+            dir.display(),
+            bin()
+        ),
     );
+    t.wait("the workbench", |s| s.contains("heat balance"));
+    sleep(Duration::from_millis(1200));
+    t.keys("a");
+    t.wait("AC off", |s| s.contains("AC         off"));
+    t.keys("w");
+    t.wait("the recording's file", |s| {
+        s.contains("cabin-session-2.toml") && s.contains("cabin-session.toml exists, kept")
+    });
+    sleep(Duration::from_millis(1200));
+    t.keys("R");
+    t.wait("the restart", |s| s.contains("t-2.csv"));
+    sleep(Duration::from_millis(800));
+    t.keys("F");
+    t.wait("the fan raised", |s| s.contains("0.070 kg/s"));
+    sleep(Duration::from_millis(800));
+    t.keys("L");
+    t.wait("the picker", |s| s.contains("Enter"));
+    t.keys("j");
+    t.keys("Enter");
+    t.wait("the new cycle", |s| s.contains("t-3.csv"));
+    sleep(Duration::from_millis(1200));
+    t.keys("r");
+    sleep(Duration::from_millis(800));
+    t.keys("q");
+    t.wait("the exit", |s| s.contains("CABIN-EXITED-0"));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("cabin-session.toml")).unwrap(),
+        "# someone's\n"
+    );
+    let rec = std::fs::read_to_string(dir.join("cabin-session-2.toml")).unwrap();
+    assert_eq!(rec.matches("[[run]]").count(), 3, "{rec}");
+    assert!(rec.contains("climate = \"mild_spring\""), "{rec}");
+    let o = crate::common::cabin(
+        &dir,
+        &[
+            "play",
+            "--script",
+            "cabin-session-2.toml",
+            "--out",
+            "p.csv",
+            "-q",
+        ],
+    );
+    assert!(o.status.success(), "{}", crate::common::stderr(&o));
+    assert!(
+        !crate::common::stderr(&o).contains("warning"),
+        "{}",
+        crate::common::stderr(&o)
+    );
+    for (live, replay) in [
+        ("t.csv", "p.csv"),
+        ("t-2.csv", "p-2.csv"),
+        ("t-3.csv", "p-3.csv"),
+    ] {
+        let live = std::fs::read(dir.join(live)).unwrap();
+        assert!(live.len() > 500);
+        assert!(
+            live == std::fs::read(dir.join(replay)).unwrap(),
+            "{replay} is not the live {rec}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

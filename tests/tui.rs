@@ -164,7 +164,7 @@ fn record_then_replay_is_identical() {
     drive_session(&mut a);
     a.close().unwrap();
     let text = std::fs::read_to_string(&script).unwrap();
-    assert_eq!(text.matches("[[at]]").count(), 8, "{text}");
+    assert_eq!(text.matches("[[run.at]]").count(), 8, "{text}");
     replay(&script, &replay_csv, 2.5);
     let live = std::fs::read(&live_csv).unwrap();
     let replay = std::fs::read(&replay_csv).unwrap();

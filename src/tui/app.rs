@@ -12,7 +12,7 @@ use crate::output::csv::{CsvWriter, RowClock};
 use crate::physics::ModelParams;
 use crate::physics::control::ControlMode;
 use crate::physics::convection::ConvectionModel;
-use crate::script::{Event, Script};
+use crate::script::{Event, Run, Script, Session};
 use crate::settings::Setting;
 use std::collections::VecDeque;
 use std::fs::File;
@@ -91,6 +91,14 @@ pub struct App {
     /// started mid-session writes them first, so its replay reproduces the session.
     pub recorded: Vec<Event>,
     pub record_path: Option<PathBuf>,
+    /// Where the session runs (config files, climate, sets), for the recording's header.
+    session: Option<Session>,
+    /// How the current run began (`start`, `restart`, `new cycle`) and its cycle as
+    /// `--cycle` takes it.
+    began: &'static str,
+    cycle_spec: String,
+    /// The runs before this one, each with its changes: a recording holds them all.
+    past_runs: Vec<Run>,
     csv: Option<CsvWriter<File>>,
     rows: RowClock,
     /// `--out` and its rate: each run (a restart, a new cycle) gets a file of its own,
@@ -123,6 +131,7 @@ impl App {
     pub fn new(cfg: Config, cycle: Cycle, cycles_dir: &Path) -> Result<App, String> {
         let name = cycle.name.clone();
         let engine = Engine::new(cfg.clone(), cycle)?;
+        let name_spec = name.clone();
         let mut app = App {
             trace: speed_trace(engine.cycle()),
             engine,
@@ -140,6 +149,10 @@ impl App {
             recording: false,
             recorded: Vec::new(),
             record_path: None,
+            session: None,
+            began: "start",
+            cycle_spec: name_spec,
+            past_runs: Vec::new(),
             csv: None,
             rows: RowClock::new(1.0, 0.1),
             csv_out: None,
@@ -272,6 +285,29 @@ impl App {
     pub fn record_to(&mut self, path: &Path) {
         self.record_path = Some(path.to_path_buf());
         self.recording = true;
+    }
+
+    /// What the recording says of where the session runs: the cycle as `--cycle` named it,
+    /// the config files, climate and `--set`s (the configuration's identity is added here).
+    pub fn set_session(&mut self, cycle: &str, mut session: Session) {
+        self.cycle_spec = cycle.to_string();
+        session.config_id = Some(crate::script::config_id(&self.base_cfg));
+        if let Some((_, rate)) = &self.csv_out {
+            session.rate = Some(*rate);
+        }
+        self.session = Some(session);
+    }
+
+    /// The current run as a recording holds it: its cycle, how it began, its changes, and
+    /// where it was left when that is before the cycle's end.
+    fn this_run(&self) -> Run {
+        Run {
+            cycle: Some(self.cycle_spec.clone()),
+            began: self.began.to_string(),
+            until_s: (!self.engine.finished())
+                .then(|| step_time(self.engine.steps(), self.engine.dt_s())),
+            events: self.recorded.clone(),
+        }
     }
 
     pub fn signals(&self) -> Signals {
@@ -568,15 +604,35 @@ impl App {
                     };
                     self.say(msg);
                 } else {
+                    // A file of this session's is written again; another is never replaced:
+                    // the first free name of cabin-session.toml, cabin-session-2.toml, ….
+                    let mut note = String::new();
                     if self.record_path.is_none() {
-                        self.record_path = Some(PathBuf::from("cabin-session.toml"));
+                        let base = Path::new("cabin-session.toml");
+                        let free = (1..)
+                            .map(|n| crate::play::numbered(base, n))
+                            .find(|p| !p.exists())
+                            .unwrap_or_else(|| base.to_path_buf());
+                        if free != base {
+                            note = format!(" ({} exists, kept)", base.display());
+                        }
+                        self.record_path = Some(free);
                     }
                     self.recording = true;
-                    let n = self.recorded.len();
-                    self.say(if n == 0 {
-                        "recording settings changes".to_string()
-                    } else {
-                        format!("recording settings changes (the {n} made since the start first)")
+                    let path = self.record_path.clone().unwrap_or_default();
+                    let n = self.recorded.len()
+                        + self.past_runs.iter().map(|r| r.events.len()).sum::<usize>();
+                    let runs = self.past_runs.len() + 1;
+                    self.say(match (n, runs) {
+                        (0, 1) => format!("recording to {}{note}", path.display()),
+                        (_, 1) => format!(
+                            "recording to {}{note}, the {n} changes since the start first",
+                            path.display()
+                        ),
+                        _ => format!(
+                            "recording to {}{note}, the session's {runs} runs ({n} changes) first",
+                            path.display()
+                        ),
                     });
                 }
             }
@@ -606,10 +662,18 @@ impl App {
         let Some(p) = self.record_path.clone() else {
             return Ok(None);
         };
+        let mut runs = self.past_runs.clone();
+        runs.push(self.this_run());
         let script = Script {
-            events: self.recorded.clone(),
+            session: self.session.clone(),
+            runs,
         };
-        std::fs::write(&p, script.to_toml()).map_err(|e| format!("{}: {e}", p.display()))?;
+        let name = p
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let text = script.to_toml().replacen("THIS_FILE", &name, 1);
+        std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
         Ok(Some(p))
     }
 
@@ -633,29 +697,33 @@ impl App {
 
     fn restart(&mut self) {
         let cycle = self.engine.cycle().clone();
-        self.reset_with(cycle);
+        let spec = self.cycle_spec.clone();
+        self.reset_with(cycle, &spec, "restart");
     }
 
     fn load_cycle(&mut self, name: &str) {
         match cycle::load(name, &self.cycles_dir) {
-            Ok(c) => {
-                self.cycle_name = c.name.clone();
-                self.reset_with(c);
-            }
+            Ok(c) => self.reset_with(c, name, "new cycle"),
             Err(e) => self.say(e),
         }
     }
 
     /// Start `cycle` over with the dashboard's settings as they are: the engine starts from
     /// the configuration and takes the changes at 0 s, as a replay of the recording does.
-    fn reset_with(&mut self, cycle: Cycle) {
+    fn reset_with(&mut self, cycle: Cycle, spec: &str, began: &'static str) {
         let keep = changed_settings(&self.base_cfg.model_params(), self.engine.params());
+        let name = cycle.name.clone();
         match Engine::new(self.base_cfg.clone(), cycle) {
             Ok(mut e) => {
                 // The run that ends keeps its trace (flushed, noted); the new one gets its
                 // own file.
                 let closed = self.close_trace();
                 self.run += 1;
+                let ended = self.this_run();
+                self.past_runs.push(ended);
+                self.began = began;
+                self.cycle_spec = spec.to_string();
+                self.cycle_name = name;
                 self.recorded.clear();
                 for s in &keep {
                     if e.apply(s).is_ok() {

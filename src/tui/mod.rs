@@ -86,6 +86,8 @@ pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
                 .into(),
         );
     }
+    // A recording named on the command line replaces a file there, and says so.
+    let replaces = opts.record.as_ref().filter(|p| p.exists()).cloned();
     if let Some(p) = &opts.record {
         // Written at the end; a missing directory or a read-only file fails now.
         std::fs::OpenOptions::new()
@@ -100,6 +102,25 @@ pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
     }
     if let Some(p) = &opts.record {
         app.record_to(p);
+    }
+    app.set_session(
+        &opts.cycle,
+        crate::script::Session {
+            config: opts
+                .configs
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect(),
+            climate: opts.climate.clone(),
+            set: opts.sets.clone(),
+            ..Default::default()
+        },
+    );
+    if let Some(p) = &replaces {
+        app.say(format!(
+            "--record {}: the file there is replaced by this session's recording",
+            p.display()
+        ));
     }
     app.mirror_to(mirror)?;
 
