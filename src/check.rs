@@ -16,11 +16,12 @@ pub fn check_range(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
     }
 }
 
-/// The bounds a [`check_range`] error names (`… (allowed LO to HI)`), for listings that
-/// show what the checks take (`cabin keys`) without a copy of their numbers.
+/// The bounds a [`check_range`] error names (`… (allowed LO to HI)`, perhaps followed by
+/// the reason for them), for listings that show what the checks take (`cabin keys`) without
+/// a copy of their numbers.
 pub fn allowed_range(msg: &str) -> Option<(f64, f64)> {
     let rest = &msg[msg.rfind("(allowed ")? + "(allowed ".len()..];
-    let (lo, hi) = rest.strip_suffix(')')?.split_once(" to ")?;
+    let (lo, hi) = rest[..rest.find(')')?].split_once(" to ")?;
     Some((lo.parse().ok()?, hi.parse().ok()?))
 }
 
@@ -47,8 +48,19 @@ pub fn shown(x: f64) -> String {
 /// A text file of at most `max` bytes, read whole; a larger one is refused by its size
 /// before it is read (and a file that grows while read is cut at `max + 1` and refused).
 pub fn read_text(p: &Path, max: u64) -> Result<String, String> {
+    let bytes = read_bytes(p, max)?;
+    String::from_utf8(bytes).map_err(|e| format!("{}: not UTF-8 text ({e})", p.display()))
+}
+
+/// The bytes of a file of at most `max` bytes, as [`read_text`] reads them: refused by its
+/// size when it has one, and read no further than `max + 1` bytes whatever it is (a device
+/// such as `/dev/zero`, a pipe, a file still growing), so no input can fill the memory.
+pub fn read_bytes(p: &Path, max: u64) -> Result<Vec<u8>, String> {
     let file = p.display();
     let meta = std::fs::metadata(p).map_err(|e| format!("{file}: {e}"))?;
+    if meta.is_dir() {
+        return Err(format!("{file}: is a directory, not a file"));
+    }
     if meta.is_file() && meta.len() > max {
         return Err(format!(
             "{file}: {} is larger than the {} an input of this kind may be",
@@ -67,7 +79,7 @@ pub fn read_text(p: &Path, max: u64) -> Result<String, String> {
             size(max)
         ));
     }
-    String::from_utf8(bytes).map_err(|e| format!("{file}: not UTF-8 text ({e})"))
+    Ok(bytes)
 }
 
 /// A byte count in the unit a person reads it in (MB and kB of 2^20 and 2^10 bytes, to
@@ -188,6 +200,8 @@ mod tests {
             assert_eq!(allowed_range(&e), Some((lo, hi)), "{e}");
         }
         assert_eq!(allowed_range("a.b = x: expected a number"), None);
+        let reasoned = "a.b = 0.01 is out of range (allowed 2 to 3600): too fast for the step";
+        assert_eq!(allowed_range(reasoned), Some((2.0, 3600.0)));
     }
 
     #[test]

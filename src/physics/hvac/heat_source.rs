@@ -15,6 +15,9 @@ pub enum EvHeater {
     HeatPump,
 }
 
+/// The shortest time constant of the heater's capacity rise, s (see [`EvParams::validate`]).
+pub const MIN_CAPACITY_TAU_S: f64 = 2.0;
+
 /// Config section `[ev]` (battery-electric powertrain).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -31,7 +34,7 @@ pub struct EvParams {
     /// Time constant in which the heater's control pulls the loop to `t_supply_c` while below
     /// capacity, s.
     pub loop_hold_tau_s: f64,
-    /// Time constants of the heater's capacity rising after it is switched on, s.
+    /// Time constants of the heater's capacity rising after it is switched on, s (2..3600).
     pub ptc_tau_s: f64,
     pub heat_pump_tau_s: f64,
 }
@@ -64,8 +67,18 @@ impl EvParams {
         r("ev.heater_q_max_w", self.heater_q_max_w, 0.0, 1e5)?;
         r("ev.loop_c_j_k", self.loop_c_j_k, 100.0, 1e7)?;
         r("ev.loop_hold_tau_s", self.loop_hold_tau_s, 1.0, 3600.0)?;
-        r("ev.ptc_tau_s", self.ptc_tau_s, 0.0, 3600.0)?;
-        r("ev.heat_pump_tau_s", self.heat_pump_tau_s, 0.0, 3600.0)?;
+        // The capacity rise is integrated with the run's fixed step (sim.dt_s, up to 1 s) by
+        // an explicit method, which follows a first-order lag only when its time constant is
+        // longer than the step (Adams–Bashforth 2 diverges from τ < dt): 0.01 s with the
+        // default 0.1 s step grew without bound and panicked. Two seconds holds for every
+        // step the config allows.
+        let resolved = |k: &str, tau: f64| {
+            r(k, tau, MIN_CAPACITY_TAU_S, 3600.0).map_err(|e| {
+                format!("{e}: a faster rise is not followed by the fixed step (sim.dt_s up to 1 s)")
+            })
+        };
+        resolved("ev.ptc_tau_s", self.ptc_tau_s)?;
+        resolved("ev.heat_pump_tau_s", self.heat_pump_tau_s)?;
         if self.heat_pump_cop.is_empty()
             || self.heat_pump_cop.windows(2).any(|w| w[1][0] <= w[0][0])
             || self
@@ -161,27 +174,31 @@ impl HeaterLoop {
             hold_w_k: ev.loop_c_j_k / ev.loop_hold_tau_s,
             t_supply_c: ev.t_supply_c,
             q_max_w: ev.heater_q_max_w,
-            inv_tau_s: if tau > 0.0 { 1.0 / tau } else { f64::INFINITY },
+            inv_tau_s: 1.0 / tau,
         }
     }
 
     /// The heater (on while `demand`, its capacity risen to `cap_frac` of the maximum) holds
     /// the loop at `t_loop_c` toward the supply temperature while the heater core takes
-    /// `q_core_w`.
+    /// `q_core_w`. Bounds are taken with `max`/`min`, not `clamp` (which panics on a bound
+    /// that is not a number): whatever the state, this gives numbers, never a panic.
     #[inline(always)]
     pub fn rates(&self, demand: bool, q_core_w: f64, t_loop_c: f64, cap_frac: f64) -> LoopRates {
         let on = if demand { 1.0 } else { 0.0 };
-        let cap = cap_frac.clamp(0.0, 1.0) * self.q_max_w;
+        let f = if cap_frac >= 0.0 {
+            cap_frac.min(1.0)
+        } else {
+            0.0
+        };
+        let cap = f * self.q_max_w;
         let q = if demand {
-            (q_core_w + self.hold_w_k * (self.t_supply_c - t_loop_c)).clamp(0.0, cap)
+            (q_core_w + self.hold_w_k * (self.t_supply_c - t_loop_c))
+                .max(0.0)
+                .min(cap)
         } else {
             0.0
         };
-        let cap_rate = if self.inv_tau_s.is_finite() {
-            (on - cap_frac) * self.inv_tau_s
-        } else {
-            0.0
-        };
+        let cap_rate = (on - cap_frac) * self.inv_tau_s;
         LoopRates {
             q_source_w: q,
             t_rate_k_s: (q - q_core_w) * self.inv_c,
@@ -238,5 +255,33 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(hp.capacity_tau_s(), 120.0);
+    }
+
+    /// Issue 23: `ev.ptc_tau_s = 0.01` with the 0.1 s step made the capacity fraction
+    /// diverge, and `clamp` panicked on the bound that was not a number. Time constants the
+    /// step cannot follow are refused; a state that is not a number gives numbers.
+    #[test]
+    fn capacity_rise_faster_than_the_step_is_refused_and_never_panics() {
+        let with = |tau: f64| EvParams {
+            ptc_tau_s: tau,
+            ..Default::default()
+        };
+        for tau in [0.0, 0.01, 1.99] {
+            let e = with(tau).validate().unwrap_err();
+            assert!(
+                e.contains("ev.ptc_tau_s") && e.contains("allowed 2 to 3600") && e.contains("step"),
+                "{e}"
+            );
+        }
+        with(2.0).validate().unwrap();
+        let l = HeaterLoop::new(&EvParams::default());
+        for x in [f64::NAN, f64::INFINITY, -f64::INFINITY, 1e300] {
+            let r = l.rates(true, 2000.0, 20.0, x);
+            assert!(
+                r.q_source_w.is_finite() && r.t_rate_k_s.is_finite(),
+                "{x}: {r:?}"
+            );
+            assert!(r.q_source_w >= 0.0 && r.q_source_w <= 6000.0);
+        }
     }
 }
