@@ -9,6 +9,7 @@ mod compare;
 mod control;
 mod faults;
 mod golden;
+mod hardening;
 mod hvac;
 mod keys;
 mod physics;

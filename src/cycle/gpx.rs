@@ -26,8 +26,9 @@
 //!
 //! docs/model.md gives the sources; docs/routes.md the use.
 
-use super::Cycle;
 use super::read::CycleError;
+use super::{Cycle, MAX_GRADE, MAX_SPEED_MPS};
+use crate::check::shown;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -41,6 +42,15 @@ pub const MAX_FILE_BYTES: u64 = 256 << 20;
 pub const MAX_JOIN_M: f64 = 500.0;
 /// The most track points read (≈ 23 days at 1 Hz, like the cycle readers' row limit).
 pub const MAX_POINTS: usize = 2_000_000;
+/// The longest time from a timed route's first point to its last, s: its drive is sampled
+/// at 1 Hz, so this bounds the samples as the cycle readers' row limit does (≈ 23 days).
+pub const MAX_TIMED_S: f64 = 2_000_000.0;
+/// The time resolution a step's implied speed is allowed: GPX times are often whole
+/// seconds, so two points a true 1.9 s apart may be stamped 1 s apart.
+const TIME_RESOLUTION_S: f64 = 1.0;
+/// The most distance cells of a generated profile (1 m each up to 2,000 km of route;
+/// longer routes get longer cells).
+const MAX_CELLS: usize = 2_000_000;
 
 /// How a GPX route becomes a drive (config-section style: serde, defaults, validation).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -141,6 +151,8 @@ pub struct GpxRoute {
     pub t_s: Option<Vec<f64>>,
     pub has_elevation: bool,
     pub segments: usize,
+    /// Line of each point in the file, for messages.
+    pub lines: Vec<usize>,
 }
 
 fn err(line: Option<usize>, msg: impl Into<String>) -> CycleError {
@@ -152,113 +164,199 @@ fn err(line: Option<usize>, msg: impl Into<String>) -> CycleError {
     }
 }
 
+/// The longest name kept for a track, characters (the rest is cut).
+const MAX_NAME_CHARS: usize = 200;
+
+/// What is being read inside a `<trkpt>`.
+#[derive(Clone, Copy, PartialEq)]
+enum Field {
+    Ele,
+    Time,
+    Name,
+}
+
 /// Read the track points of a GPX text. Errors carry the line; the caller adds the file.
+/// One pass over the text (see `xml`): a track point's `<ele>` and `<time>` are its first
+/// ones among its children, the name is the first `<trk>`'s `<name>`, and the points are
+/// the `<trkpt>` children of every `<trkseg>` in document order.
 pub fn parse(text: &str) -> Result<Track, CycleError> {
+    use xml::{Event, local_name};
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let opt = roxmltree::ParsingOptions {
-        allow_dtd: false,
-        ..Default::default()
+    let mut r = xml::Reader::new(text);
+    let xml_err = |r: &mut xml::Reader, e: xml::XmlError| {
+        let line = r.line(e.pos);
+        err(Some(line), format!("not well-formed XML: {}", e.msg))
     };
-    let doc = roxmltree::Document::parse_with_options(text, opt).map_err(|e| {
-        let p = e.pos();
-        err(Some(p.row as usize), format!("not well-formed XML: {e}"))
-    })?;
-    let root = doc.root_element();
-    if root.tag_name().name() != "gpx" {
-        return Err(err(
-            Some(doc.text_pos_at(root.range().start).row as usize),
-            format!(
-                "not a GPX file: the root element is <{}>, not <gpx>",
-                root.tag_name().name()
-            ),
-        ));
-    }
-    let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
-    let child_text = |n: roxmltree::Node, name: &str| {
-        n.children()
-            .find(|c| c.is_element() && c.tag_name().name() == name)
-            .map(|c| (c.text().unwrap_or("").trim().to_string(), line(c)))
-    };
-    let name = root
-        .descendants()
-        .find(|n| n.is_element() && n.tag_name().name() == "trk")
-        .and_then(|t| child_text(t, "name"))
-        .map(|(s, _)| s)
-        .unwrap_or_default();
+    // The open elements by local name, with the `<trkseg>` each point is in.
+    let mut stack: Vec<&str> = Vec::new();
+    let (mut seg_id, mut point_seg) = (0usize, None::<usize>);
+    let mut name: Option<String> = None;
+    let mut trk_depth: Option<usize> = None;
+    let mut point: Option<(TrackPoint, usize)> = None;
+    // The field being read: which, its element's depth and line, and its text so far.
+    let mut field: Option<(Field, usize, usize, String)> = None;
+    let (mut got_ele, mut got_time) = (false, false);
     let mut points = Vec::new();
-    let mut segments = 0;
     let mut segment_starts = Vec::new();
-    for seg in root
-        .descendants()
-        .filter(|n| n.is_element() && n.tag_name().name() == "trkseg")
-    {
-        let before = points.len();
-        for p in seg
-            .children()
-            .filter(|n| n.is_element() && n.tag_name().name() == "trkpt")
-        {
-            let ln = line(p);
-            if points.len() >= MAX_POINTS {
-                return Err(err(
-                    Some(ln),
-                    format!("too many track points: at most {MAX_POINTS} are read"),
-                ));
-            }
-            let coord = |attr: &str, lim: f64| -> Result<f64, CycleError> {
-                let s = p
-                    .attribute(attr)
-                    .ok_or_else(|| err(Some(ln), format!("<trkpt> has no `{attr}` attribute")))?;
-                match s.trim().parse::<f64>() {
-                    Ok(x) if x.is_finite() && x.abs() <= lim => Ok(x),
-                    Ok(x) => Err(err(
-                        Some(ln),
-                        format!("<trkpt> {attr} = {x} is out of range (allowed -{lim} to {lim})"),
-                    )),
-                    Err(_) => Err(err(
-                        Some(ln),
-                        format!("<trkpt> {attr} = `{s}` is not a number"),
-                    )),
+    let mut segments = 0;
+    loop {
+        let ev = match r.next() {
+            Ok(Some(ev)) => ev,
+            Ok(None) => break,
+            Err(e) => return Err(xml_err(&mut r, e)),
+        };
+        match ev {
+            Event::Start {
+                name: qname,
+                attrs,
+                empty,
+                pos,
+            } => {
+                let local = local_name(qname);
+                let depth = stack.len();
+                if depth == 0 && local != "gpx" {
+                    return Err(err(
+                        Some(r.line(pos)),
+                        format!("not a GPX file: the root element is <{qname}>, not <gpx>"),
+                    ));
                 }
-            };
-            let lat_deg = coord("lat", 90.0)?;
-            let lon_deg = coord("lon", 180.0)?;
-            let ele_m = match child_text(p, "ele") {
-                None => None,
-                Some((s, l)) => match s.parse::<f64>() {
-                    Ok(x) if x.is_finite() && (-500.0..=9000.0).contains(&x) => Some(x),
-                    Ok(x) => {
+                let parent = stack.last().copied();
+                if local == "trkseg" {
+                    seg_id += 1;
+                }
+                if local == "trk" && trk_depth.is_none() && name.is_none() {
+                    trk_depth = Some(depth);
+                }
+                if field.is_none() && !empty {
+                    let which = match (&point, local) {
+                        (Some((_, d)), "ele") if depth == d + 1 && !got_ele => Some(Field::Ele),
+                        (Some((_, d)), "time") if depth == d + 1 && !got_time => Some(Field::Time),
+                        (None, "name")
+                            if name.is_none() && trk_depth.is_some_and(|d| depth == d + 1) =>
+                        {
+                            Some(Field::Name)
+                        }
+                        _ => None,
+                    };
+                    if let Some(w) = which {
+                        field = Some((w, depth + 1, r.line(pos), String::new()));
+                    }
+                }
+                if local == "trkpt" && parent == Some("trkseg") && point.is_none() {
+                    let ln = r.line(pos);
+                    if points.len() >= MAX_POINTS {
                         return Err(err(
-                            Some(l),
-                            format!("<ele> {x} m is out of range (allowed -500 to 9000)"),
+                            Some(ln),
+                            format!("too many track points: at most {MAX_POINTS} are read"),
                         ));
                     }
-                    Err(_) => {
-                        return Err(err(Some(l), format!("<ele> `{s}` is not a number")));
+                    let coord = |attr: &str, lim: f64| -> Result<f64, CycleError> {
+                        let s = attrs
+                            .get(attr)
+                            .map_err(|e| err(Some(ln), format!("not well-formed XML: {}", e.msg)))?
+                            .ok_or_else(|| {
+                                err(Some(ln), format!("<trkpt> has no `{attr}` attribute"))
+                            })?;
+                        match s.trim().parse::<f64>() {
+                            Ok(x) if x.is_finite() && x.abs() <= lim => Ok(x),
+                            Ok(x) => Err(err(
+                                Some(ln),
+                                format!(
+                                    "<trkpt> {attr} = {x} is out of range (allowed -{lim} to {lim})"
+                                ),
+                            )),
+                            Err(_) => Err(err(
+                                Some(ln),
+                                format!("<trkpt> {attr} = `{s}` is not a number"),
+                            )),
+                        }
+                    };
+                    let p = TrackPoint {
+                        lat_deg: coord("lat", 90.0)?,
+                        lon_deg: coord("lon", 180.0)?,
+                        ele_m: None,
+                        time_s: None,
+                        line: ln,
+                    };
+                    (got_ele, got_time) = (false, false);
+                    point = Some((p, depth));
+                }
+                if empty {
+                    if let Some((p, _)) = point.take_if(|(_, d)| *d == depth) {
+                        points.push(p);
+                        push_segment(
+                            &mut point_seg,
+                            seg_id,
+                            &points,
+                            &mut segments,
+                            &mut segment_starts,
+                        );
                     }
-                },
-            };
-            let time_s = match child_text(p, "time") {
-                None => None,
-                Some((s, l)) => Some(iso8601_s(&s).ok_or_else(|| {
-                    err(
-                        Some(l),
-                        format!("<time> `{s}` is not a date and time like 2020-12-18T06:15:50Z"),
-                    )
-                })?),
-            };
-            points.push(TrackPoint {
-                lat_deg,
-                lon_deg,
-                ele_m,
-                time_s,
-                line: ln,
-            });
-        }
-        if points.len() > before {
-            if segments > 0 {
-                segment_starts.push(before);
+                } else {
+                    stack.push(local);
+                }
             }
-            segments += 1;
+            Event::Text(t) => {
+                if let Some((_, d, _, buf)) = &mut field
+                    && stack.len() == *d
+                    && buf.len() <= 4 * MAX_NAME_CHARS
+                {
+                    buf.push_str(&t);
+                }
+            }
+            Event::End { .. } => {
+                let depth = stack.len() - 1;
+                let local = stack.pop().unwrap_or("");
+                if let Some((which, _, line, buf)) = field.take_if(|f| f.1 == depth + 1) {
+                    let s = buf.trim();
+                    match (which, &mut point) {
+                        (Field::Ele, Some((p, _))) => {
+                            got_ele = true;
+                            p.ele_m = Some(match s.parse::<f64>() {
+                                Ok(x) if x.is_finite() && (-500.0..=9000.0).contains(&x) => x,
+                                Ok(x) => {
+                                    return Err(err(
+                                        Some(line),
+                                        format!(
+                                            "<ele> {x} m is out of range (allowed -500 to 9000)"
+                                        ),
+                                    ));
+                                }
+                                Err(_) => {
+                                    return Err(err(
+                                        Some(line),
+                                        format!("<ele> `{}` is not a number", short(s)),
+                                    ));
+                                }
+                            });
+                        }
+                        (Field::Time, Some((p, _))) => {
+                            got_time = true;
+                            p.time_s = Some(iso8601_s(s).map_err(|why| {
+                                err(Some(line), format!("<time> `{}` {why}", short(s)))
+                            })?);
+                        }
+                        (Field::Name, _) => {
+                            name = Some(s.chars().take(MAX_NAME_CHARS).collect());
+                        }
+                        _ => {}
+                    }
+                }
+                if trk_depth == Some(depth) && local == "trk" {
+                    trk_depth = None;
+                    name.get_or_insert_with(String::new);
+                }
+                if let Some((p, _)) = point.take_if(|(_, d)| *d == depth) {
+                    points.push(p);
+                    push_segment(
+                        &mut point_seg,
+                        seg_id,
+                        &points,
+                        &mut segments,
+                        &mut segment_starts,
+                    );
+                }
+            }
         }
     }
     if points.len() < 2 {
@@ -271,16 +369,54 @@ pub fn parse(text: &str) -> Result<Track, CycleError> {
         ));
     }
     Ok(Track {
-        name,
+        name: name.unwrap_or_default(),
         points,
         segments,
         segment_starts,
     })
 }
 
+/// Count a segment when the point just kept is the first of its `<trkseg>`.
+fn push_segment(
+    point_seg: &mut Option<usize>,
+    seg_id: usize,
+    points: &[TrackPoint],
+    segments: &mut usize,
+    segment_starts: &mut Vec<usize>,
+) {
+    if *point_seg != Some(seg_id) {
+        if *segments > 0 {
+            segment_starts.push(points.len() - 1);
+        }
+        *segments += 1;
+        *point_seg = Some(seg_id);
+    }
+}
+
+/// A value as a message quotes it: cut after 40 characters.
+fn short(s: &str) -> String {
+    match s.char_indices().nth(40) {
+        Some((i, _)) => format!("{}…", &s[..i]),
+        None => s.to_string(),
+    }
+}
+
+/// Days in a month of the proleptic Gregorian calendar.
+fn days_in_month(y: i64, mo: i64) -> i64 {
+    match mo {
+        2 if y % 4 == 0 && (y % 100 != 0 || y % 400 == 0) => 29,
+        2 => 28,
+        4 | 6 | 9 | 11 => 30,
+        _ => 31,
+    }
+}
+
 /// Seconds since the Unix epoch of an ISO 8601 / XML Schema dateTime (`Z`, an offset, or
-/// none: GPX times are UTC).
-fn iso8601_s(s: &str) -> Option<f64> {
+/// none: GPX times are UTC); the error says what is wrong with it, after the text quoted.
+/// The date must exist (no 31 February), hours run 0–23 (24:00:00 is the next midnight),
+/// a 60th second is a leap second, offsets are at most ±14:00.
+fn iso8601_s(s: &str) -> Result<f64, String> {
+    let like = || "is not a date and time like 2020-12-18T06:15:50Z".to_string();
     let b = s.as_bytes();
     let int = |r: std::ops::Range<usize>| -> Option<i64> {
         let t = s.get(r)?;
@@ -289,15 +425,27 @@ fn iso8601_s(s: &str) -> Option<f64> {
             .then(|| t.parse().ok())?
     };
     if b.len() < 19 || b[4] != b'-' || b[7] != b'-' || !matches!(b[10], b'T' | b't' | b' ') {
-        return None;
+        return Err(like());
     }
     if b[13] != b':' || b[16] != b':' {
-        return None;
+        return Err(like());
     }
-    let (y, mo, d) = (int(0..4)?, int(5..7)?, int(8..10)?);
-    let (h, mi, sec) = (int(11..13)?, int(14..16)?, int(17..19)?);
-    if !(1..=12).contains(&mo) || !(1..=31).contains(&d) || h > 24 || mi > 59 || sec > 60 {
-        return None;
+    let ymd = (int(0..4), int(5..7), int(8..10));
+    let hms = (int(11..13), int(14..16), int(17..19));
+    let ((Some(y), Some(mo), Some(d)), (Some(h), Some(mi), Some(sec))) = (ymd, hms) else {
+        return Err(like());
+    };
+    if !(1..=12).contains(&mo) {
+        return Err(format!("has no month {mo}"));
+    }
+    if !(1..=days_in_month(y, mo)).contains(&d) {
+        return Err(format!(
+            "has no day {d}: month {mo} of {y} has {} days",
+            days_in_month(y, mo)
+        ));
+    }
+    if h > 24 || mi > 59 || sec > 60 || (h == 24 && (mi, sec) != (0, 0)) {
+        return Err(format!("has no time of day {h:02}:{mi:02}:{sec:02}"));
     }
     let mut i = 19;
     let mut frac = 0.0;
@@ -306,19 +454,25 @@ fn iso8601_s(s: &str) -> Option<f64> {
             .find(|&k| !b[k].is_ascii_digit())
             .unwrap_or(b.len());
         if j == i + 1 {
-            return None;
+            return Err(like());
         }
-        frac = format!("0.{}", &s[i + 1..j]).parse().ok()?;
+        frac = format!("0.{}", &s[i + 1..j]).parse().map_err(|_| like())?;
         i = j;
     }
     let offset_s = match b.get(i) {
         None => 0,
         Some(b'Z' | b'z') if i + 1 == b.len() => 0,
         Some(&c @ (b'+' | b'-')) if b.len() == i + 6 && b[i + 3] == b':' => {
-            let o = int(i + 1..i + 3)? * 3600 + int(i + 4..i + 6)? * 60;
+            let (Some(oh), Some(om)) = (int(i + 1..i + 3), int(i + 4..i + 6)) else {
+                return Err(like());
+            };
+            if om > 59 || oh * 60 + om > 14 * 60 {
+                return Err(format!("has the offset {}: at most ±14:00", &s[i..]));
+            }
+            let o = oh * 3600 + om * 60;
             if c == b'+' { o } else { -o }
         }
-        _ => return None,
+        _ => return Err(like()),
     };
     // Days from the civil date (H. Hinnant's algorithm).
     let (yy, m) = if mo <= 2 {
@@ -331,7 +485,24 @@ fn iso8601_s(s: &str) -> Option<f64> {
     let doy = (153 * m + 2) / 5 + d - 1;
     let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
     let days = era * 146_097 + doe - 719_468;
-    Some((days * 86_400 + h * 3600 + mi * 60 + sec - offset_s) as f64 + frac)
+    Ok((days * 86_400 + h * 3600 + mi * 60 + sec - offset_s) as f64 + frac)
+}
+
+/// The step `i` of an ascending `xs` (at least two values) that holds `x`: the last with
+/// `xs[i] ≤ x`, at most the last step; `hint` is the one found last time, so a walk
+/// forward costs one comparison a call and any other jump a binary search (never a scan
+/// from the start, which made loading a long route quadratic).
+fn step_at(xs: &[f64], x: f64, hint: usize) -> usize {
+    let last = xs.len() - 2;
+    let holds = |i: usize| xs[i] <= x && (i == last || x < xs[i + 1]);
+    let i = hint.min(last);
+    if holds(i) {
+        i
+    } else if i < last && holds(i + 1) {
+        i + 1
+    } else {
+        xs.partition_point(|&v| v <= x).saturating_sub(1).min(last)
+    }
 }
 
 /// Meridian and prime-vertical radii of curvature of WGS84 at a latitude, m.
@@ -398,7 +569,9 @@ impl GpxRoute {
                 })
                 .collect()
         };
-        // Times only when every point has one; they must not go back.
+        // Times only when every point has one; they must not go back, stay within the
+        // longest drive, and no step may be faster than a cycle may drive (to the times'
+        // resolution): checked here, before the 1 Hz samples are made from them.
         let t_s = if p.iter().all(|q| q.time_s.is_some()) {
             let t0 = p[0].time_s.unwrap_or(0.0);
             let mut ts = Vec::with_capacity(n);
@@ -412,6 +585,31 @@ impl GpxRoute {
                             ts[k - 1] - tk
                         ),
                     ));
+                }
+                if tk > MAX_TIMED_S {
+                    return Err(err(
+                        Some(p[k].line),
+                        format!(
+                            "<time> is {:.1} days after the first point's (line {}): a timed route may last at most {MAX_TIMED_S} s ({:.1} days)",
+                            tk / 86_400.0,
+                            p[0].line,
+                            MAX_TIMED_S / 86_400.0
+                        ),
+                    ));
+                }
+                if k > 0 {
+                    let (ds, dt) = (s[k] - s[k - 1], tk - ts[k - 1]);
+                    if ds > MAX_SPEED_MPS * (dt + TIME_RESOLUTION_S) {
+                        return Err(err(
+                            Some(p[k].line),
+                            format!(
+                                "this point is {} m from the one before, {} s later: faster than the {MAX_SPEED_MPS} m/s ({} km/h) a cycle may drive (a GPS glitch? remove the point)",
+                                shown(ds.round()),
+                                shown(dt),
+                                MAX_SPEED_MPS * 3.6
+                            ),
+                        ));
+                    }
                 }
                 ts.push(tk);
             }
@@ -436,6 +634,7 @@ impl GpxRoute {
             t_s,
             has_elevation: !given.is_empty(),
             segments: t.segments,
+            lines: p.iter().map(|q| q.line).collect(),
         })
     }
 
@@ -479,13 +678,7 @@ impl GpxRoute {
         let s = &self.s_m;
         let n = s.len();
         let d = d.clamp(0.0, s[n - 1]);
-        let mut i = (*hint).min(n - 2);
-        if s[i] > d {
-            i = s.partition_point(|&x| x <= d).saturating_sub(1).min(n - 2);
-        }
-        while i + 2 < n && s[i + 1] <= d {
-            i += 1;
-        }
+        let i = step_at(s, d, *hint);
         *hint = i;
         let span = s[i + 1] - s[i];
         let f = if span > 0.0 { (d - s[i]) / span } else { 0.0 };
@@ -496,7 +689,8 @@ impl GpxRoute {
     /// Grade (rise over run) at distance `d`: the elevation difference over a window
     /// centred on it, moved inside the route within half a window of its ends (a shorter
     /// window there would magnify the elevation noise).
-    fn grade_at(&self, d: f64, window_m: f64) -> f64 {
+    /// `hints` are the steps found last time for the window's ends.
+    fn grade_at(&self, d: f64, window_m: f64, hints: &mut (usize, usize)) -> f64 {
         let len = self.length_m();
         let w = window_m.min(len);
         let a = (d - 0.5 * w).clamp(0.0, len - w);
@@ -504,18 +698,28 @@ impl GpxRoute {
         if b - a < 1e-9 {
             return 0.0;
         }
-        let mut h = 0;
-        let za = self.at(a, &mut h).2;
-        let zb = self.at(b, &mut h).2;
+        let (mut ha, mut hb) = *hints;
+        let za = self.at(a, &mut ha).2;
+        let zb = self.at(b, &mut hb).2;
+        *hints = (ha, hb);
         (zb - za) / (b - a)
     }
 
     /// Speed against time: from the timestamps when there are, else generated.
-    fn speed_profile(&self, p: &GpxParams) -> (Vec<f64>, Vec<f64>) {
+    fn speed_profile(&self, p: &GpxParams) -> Result<(Vec<f64>, Vec<f64>), CycleError> {
         match &self.t_s {
-            Some(t) => self.timed_profile(t, p.smoothing_s),
+            Some(t) => Ok(self.timed_profile(t, p.smoothing_s)),
             None => self.generated_profile(p),
         }
+    }
+
+    /// The line of the point nearest distance `d` along the route.
+    fn line_at_distance(&self, d: f64) -> usize {
+        let k = self
+            .s_m
+            .partition_point(|&x| x < d)
+            .min(self.lines.len() - 1);
+        self.lines[k]
     }
 
     /// Distance against time at 1 Hz (linear in time between points; the last point's
@@ -525,13 +729,7 @@ impl GpxRoute {
         let total = t[t.len() - 1];
         let dist = |tq: f64, hint: &mut usize| -> f64 {
             let tq = tq.clamp(0.0, total);
-            let mut i = (*hint).min(t.len() - 2);
-            if t[i] > tq {
-                i = 0;
-            }
-            while i + 2 < t.len() && t[i + 1] <= tq {
-                i += 1;
-            }
+            let i = step_at(t, tq, *hint);
             *hint = i;
             let span = t[i + 1] - t[i];
             // Points at one instant: the distance steps (held at the later point).
@@ -560,11 +758,13 @@ impl GpxRoute {
         (times, speeds)
     }
 
-    /// The quickest speed within the limits, from rest to rest, sampled at 1 Hz.
-    fn generated_profile(&self, p: &GpxParams) -> (Vec<f64>, Vec<f64>) {
+    /// The quickest speed within the limits, from rest to rest, sampled at 1 Hz; refused
+    /// when it would last longer than a timed route may (checked before the samples are
+    /// made).
+    fn generated_profile(&self, p: &GpxParams) -> Result<(Vec<f64>, Vec<f64>), CycleError> {
         const DS_M: f64 = 1.0;
         let len = self.length_m();
-        let n = (len / DS_M).ceil().max(1.0) as usize;
+        let n = ((len / DS_M).ceil() as usize).clamp(1, MAX_CELLS);
         let ds = len / n as f64;
         // Heading along the route: each step's at its middle, unwrapped, linear between
         // (so a polygon's corners are spread over the steps beside them); the curvature
@@ -599,6 +799,7 @@ impl GpxRoute {
         };
         let wk = p.curvature_window_m.min(len);
         let mut vlim = vec![p.speed_limit_mps; n + 1];
+        let mut hints = (0, 0);
         for (i, v) in vlim.iter_mut().enumerate() {
             let d = i as f64 * ds;
             let a = (d - 0.5 * wk).clamp(0.0, len - wk);
@@ -606,7 +807,7 @@ impl GpxRoute {
             if k > 0.0 {
                 *v = v.min((p.a_lat_max_mps2 / k).sqrt());
             }
-            let g = self.grade_at(d, p.grade_window_m);
+            let g = self.grade_at(d, p.grade_window_m, &mut hints);
             if g > 0.0 {
                 *v = v.min(p.climb_w_kg / (G_MPS2 * g));
             }
@@ -614,6 +815,17 @@ impl GpxRoute {
         let (a_acc, a_brk) = (p.a_accel_max_mps2, p.a_brake_max_mps2);
         let (v, t) = super::lap::rest_to_rest(&vlim, ds, a_acc, a_brk);
         let total = t[n];
+        if total.is_nan() || total > MAX_TIMED_S {
+            return Err(err(
+                None,
+                format!(
+                    "the route ({:.0} km) would take {:.1} days to drive within the limits: at most {MAX_TIMED_S} s ({:.1} days)",
+                    len / 1000.0,
+                    total / 86_400.0,
+                    MAX_TIMED_S / 86_400.0
+                ),
+            ));
+        }
         let (mut times, mut speeds) = (Vec::new(), Vec::new());
         let mut j = 0;
         let mut k = 0usize;
@@ -632,31 +844,134 @@ impl GpxRoute {
         }
         times.push(total);
         speeds.push(0.0);
-        (times, speeds)
+        Ok((times, speeds))
     }
 
     /// The drive: speed against time, and per sample the grade and the position at the
     /// distance the speeds have covered (so the pose agrees with the cycle's distance).
+    /// Speeds and grades are held to the limits of every cycle (`MAX_SPEED_MPS`,
+    /// `MAX_GRADE`), a violation named by the line of the point where it is.
     pub fn to_cycle(&self, name: &str, p: &GpxParams) -> Result<Cycle, CycleError> {
-        let (t, v) = self.speed_profile(p);
+        let (t, v) = self.speed_profile(p)?;
+        if let Some(k) = v.iter().position(|&x| x.is_nan() || x > MAX_SPEED_MPS) {
+            let line = match &self.t_s {
+                Some(ts) => self.lines[ts.partition_point(|&x| x < t[k]).min(ts.len() - 1)],
+                None => self.lines[0],
+            };
+            return Err(err(
+                Some(line),
+                format!(
+                    "the speed here, {} m/s over {} s, is faster than the {MAX_SPEED_MPS} m/s ({} km/h) a cycle may drive (a GPS glitch? remove the point)",
+                    shown((v[k] * 10.0).round() / 10.0),
+                    p.smoothing_s,
+                    MAX_SPEED_MPS * 3.6
+                ),
+            ));
+        }
         // Times from 0, at least two samples (a route is ≥ 1 m long and a timed one lasts).
         let mut c = Cycle::new(name, t, v);
         let (mut xs, mut ys, mut gs) = (Vec::new(), Vec::new(), Vec::new());
-        let mut hint = 0;
+        let (mut hint, mut hints) = (0, (0, 0));
         for &d in &c.distance_m {
             let (x, y, _) = self.at(d, &mut hint);
             xs.push(x);
             ys.push(y);
-            gs.push(if self.has_elevation {
-                self.grade_at(d, p.grade_window_m)
+            let g = if self.has_elevation {
+                self.grade_at(d, p.grade_window_m, &mut hints)
             } else {
                 0.0
-            });
+            };
+            if g.is_nan() || g.abs() > MAX_GRADE {
+                return Err(err(
+                    Some(self.line_at_distance(d)),
+                    format!(
+                        "<ele>: the grade here is {} (rise over run over {} m), steeper than the {MAX_GRADE} (45°) a cycle may drive (an elevation glitch? fix or remove the point's <ele>)",
+                        shown((g * 1000.0).round() / 1000.0),
+                        p.grade_window_m.min(self.length_m()).round()
+                    ),
+                ));
+            }
+            gs.push(g);
         }
         c.grade = gs;
         c.xy_m = Some((xs, ys));
         Ok(c)
     }
+}
+
+/// The text of a GPX file's bytes: UTF-8 (a byte-order mark is dropped), or ISO-8859-1
+/// (Latin-1, each byte its character) when the XML declaration names it; other encodings
+/// are refused by name.
+pub fn decode(bytes: &[u8]) -> Result<std::borrow::Cow<'_, str>, CycleError> {
+    use std::borrow::Cow;
+    if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+        return Err(err(
+            Some(1),
+            "the file is UTF-16: save it as UTF-8 (or ISO-8859-1)",
+        ));
+    }
+    let bom = bytes.starts_with(&[0xef, 0xbb, 0xbf]);
+    let body = if bom { &bytes[3..] } else { bytes };
+    let encoding = declared_encoding(body);
+    let latin1 = [
+        "iso-8859-1",
+        "iso8859-1",
+        "iso_8859-1",
+        "latin1",
+        "latin-1",
+        "l1",
+    ];
+    match encoding.as_deref().map(str::to_ascii_lowercase) {
+        None => {}
+        Some(e) if e == "utf-8" || e == "utf8" || e == "us-ascii" || e == "ascii" => {}
+        Some(e) if latin1.contains(&e.as_str()) => {
+            if bom {
+                return Err(err(
+                    Some(1),
+                    "a UTF-8 byte-order mark, but the declaration says ISO-8859-1",
+                ));
+            }
+            return Ok(Cow::Owned(body.iter().map(|&b| b as char).collect()));
+        }
+        Some(_) => {
+            return Err(err(
+                Some(1),
+                format!(
+                    "encoding `{}` is not read: save the file as UTF-8 (or ISO-8859-1)",
+                    short(encoding.as_deref().unwrap_or(""))
+                ),
+            ));
+        }
+    }
+    match std::str::from_utf8(body) {
+        Ok(t) => Ok(Cow::Borrowed(t)),
+        Err(e) => {
+            let at = e.valid_up_to();
+            let line = body[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+            Err(err(
+                Some(line),
+                "not UTF-8 text (and no `encoding=\"ISO-8859-1\"` in the XML declaration)",
+            ))
+        }
+    }
+}
+
+/// The `encoding` of an XML declaration at the start of the bytes, if there is one.
+fn declared_encoding(b: &[u8]) -> Option<String> {
+    if !b.starts_with(b"<?xml") {
+        return None;
+    }
+    let head = &b[..b.len().min(1024)];
+    let end = head.windows(2).position(|w| w == b"?>")?;
+    let decl = std::str::from_utf8(&head[5..end]).ok()?;
+    let at = decl.find("encoding")?;
+    let rest = decl[at + "encoding".len()..]
+        .trim_start()
+        .strip_prefix('=')?
+        .trim_start();
+    let q = rest.chars().next().filter(|c| matches!(c, '"' | '\''))?;
+    let value = &rest[1..];
+    Some(value[..value.find(q)?].to_string())
 }
 
 /// Read a GPX file into a drive cycle with its route (what `--cycle route.gpx` will load).
@@ -669,16 +984,8 @@ pub fn load(path: &Path, p: &GpxParams) -> Result<(Cycle, GpxRoute), String> {
         }
         .to_string()
     };
-    let size = std::fs::metadata(path)
-        .map_err(|e| format!("{file}: {e}"))?
-        .len();
-    if size > MAX_FILE_BYTES {
-        return Err(format!(
-            "{file}: {size} bytes is too large for a GPX file (at most {MAX_FILE_BYTES})"
-        ));
-    }
-    let bytes = std::fs::read(path).map_err(|e| format!("{file}: {e}"))?;
-    let text = String::from_utf8(bytes).map_err(|e| format!("{file}: not UTF-8 text ({e})"))?;
+    let bytes = crate::check::read_bytes(path, MAX_FILE_BYTES)?;
+    let text = decode(&bytes).map_err(with_file)?;
     let track = parse(&text).map_err(with_file)?;
     let route = GpxRoute::from_track(&track).map_err(with_file)?;
     let name = path
@@ -691,3 +998,4 @@ pub fn load(path: &Path, p: &GpxParams) -> Result<(Cycle, GpxRoute), String> {
 
 #[cfg(test)]
 mod tests;
+mod xml;

@@ -238,16 +238,20 @@ fn generated_straight_climb_has_the_known_answer() {
 
 #[test]
 fn times_read_as_utc_seconds() {
-    assert_eq!(iso8601_s("1970-01-01T00:00:00Z"), Some(0.0));
-    assert_eq!(iso8601_s("2020-12-18T06:15:50Z"), Some(1_608_272_150.0));
-    assert_eq!(
-        iso8601_s("2020-12-18T07:15:50+01:00"),
-        Some(1_608_272_150.0)
-    );
-    assert_eq!(iso8601_s("2020-12-18T06:15:50"), Some(1_608_272_150.0));
-    assert_eq!(iso8601_s("2000-02-29T23:00:00Z"), Some(951_865_200.0));
-    let f = iso8601_s("1901-12-13T20:45:52.2073437Z").unwrap();
+    let t = |s: &str| iso8601_s(s).ok();
+    assert_eq!(t("1970-01-01T00:00:00Z"), Some(0.0));
+    assert_eq!(t("2020-12-18T06:15:50Z"), Some(1_608_272_150.0));
+    assert_eq!(t("2020-12-18T07:15:50+01:00"), Some(1_608_272_150.0));
+    assert_eq!(t("2020-12-18T06:15:50"), Some(1_608_272_150.0));
+    assert_eq!(t("2000-02-29T23:00:00Z"), Some(951_865_200.0));
+    let f = t("1901-12-13T20:45:52.2073437Z").unwrap();
     assert!((f + 2_147_483_647.792_656_3).abs() < 1e-6, "{f}");
+    // Python's calendar.timegm: 24:00 is the next midnight; leap days where they are.
+    assert_eq!(t("2020-12-18T24:00:00Z"), Some(1_608_336_000.0));
+    assert_eq!(t("2000-02-29T00:00:00Z"), Some(951_782_400.0));
+    assert_eq!(t("2024-02-29T12:00:00Z"), Some(1_709_208_000.0));
+    // A leap second is the next minute's first.
+    assert_eq!(t("1999-12-31T23:59:60Z"), Some(946_684_800.0));
     for bad in [
         "2020-12-18",
         "2020-13-18T06:15:50Z",
@@ -255,7 +259,28 @@ fn times_read_as_utc_seconds() {
         "yesterday",
         "2020-12-18T06:15:50.",
     ] {
-        assert_eq!(iso8601_s(bad), None, "{bad}");
+        assert_eq!(t(bad), None, "{bad}");
+    }
+    // Dates that do not exist are refused, not moved into the next month.
+    for (bad, why) in [
+        (
+            "2020-02-31T00:00:00Z",
+            "has no day 31: month 2 of 2020 has 29 days",
+        ),
+        (
+            "2019-02-29T00:00:00Z",
+            "has no day 29: month 2 of 2019 has 28 days",
+        ),
+        ("1900-02-29T00:00:00Z", "month 2 of 1900 has 28 days"),
+        ("2020-04-31T00:00:00Z", "month 4 of 2020 has 30 days"),
+        ("2020-04-00T00:00:00Z", "has no day 0"),
+        ("2020-04-01T24:00:01Z", "has no time of day 24:00:01"),
+        ("2020-04-01T12:60:00Z", "has no time of day"),
+        ("2020-04-01T12:00:00+15:00", "at most ±14:00"),
+        ("2020-04-01T12:00:00+01:60", "at most ±14:00"),
+    ] {
+        let e = iso8601_s(bad).unwrap_err();
+        assert!(e.contains(why), "{bad}: {e}");
     }
 }
 
@@ -294,6 +319,15 @@ fn bad_gpx_files_name_the_line() {
         "{ok}<trkpt lat=\"45.001\" lon=\"13\"><time>noon</time></trkpt>\n"
     )));
     assert!(e.msg.contains("`noon` is not a date"), "{e}");
+    let e = fail(&gpx(&format!(
+        "{ok}<trkpt lat=\"45.001\" lon=\"13\">\n<time>2020-02-31T00:00:00Z</time></trkpt>\n"
+    )));
+    assert_eq!(e.line, Some(6));
+    assert!(
+        e.msg
+            .contains("<time> `2020-02-31T00:00:00Z` has no day 31"),
+        "{e}"
+    );
     let back = "<trkpt lat=\"45.001\" lon=\"13\"><time>2019-12-31T23:59:00Z</time></trkpt>\n";
     let e = fail(&gpx(&format!("{ok}{back}")));
     assert_eq!(e.line, Some(5));
@@ -354,4 +388,160 @@ fn partial_times_and_elevations() {
         ..GpxParams::default()
     };
     assert!(bad.validate().unwrap_err().contains("gpx.smoothing_s"));
+}
+
+/// A timed point line: latitude (longitude 13°), time, elevation.
+fn pt(lat: f64, time: &str, ele: f64) -> String {
+    format!("<trkpt lat=\"{lat}\" lon=\"13\"><ele>{ele}</ele><time>{time}</time></trkpt>\n")
+}
+
+fn drive(text: &str) -> Result<Cycle, CycleError> {
+    let r = GpxRoute::from_track(&parse(text)?)?;
+    r.to_cycle("x", &GpxParams::default())
+}
+
+/// The limits every cycle keeps hold for a route, named by the point's line (issue 23):
+/// 0.01° of latitude is 1,111 m (the meridian arc at 45°: 111,132 m per degree).
+#[test]
+fn routes_keep_the_limits_of_cycles() {
+    let t0 = "2020-01-01T00:00:00Z";
+    // 1,111 m in 10 s (111 m/s) drives; in 1 s (a GPS glitch) it is refused at its line.
+    let ok = gpx(&format!(
+        "{}{}{}",
+        pt(45.0, t0, 10.0),
+        pt(45.01, "2020-01-01T00:00:10Z", 10.0),
+        pt(45.011, "2020-01-01T00:00:20Z", 10.0)
+    ));
+    let c = drive(&ok).unwrap();
+    assert!(c.speed_mps.iter().all(|&v| v <= 150.0));
+    let glitch = gpx(&format!(
+        "{}{}{}",
+        pt(45.0, t0, 10.0),
+        pt(45.01, "2020-01-01T00:00:01Z", 10.0),
+        pt(45.0101, "2020-01-01T00:00:20Z", 10.0)
+    ));
+    let e = drive(&glitch).unwrap_err();
+    assert_eq!(e.line, Some(5), "{e}");
+    assert!(
+        e.msg.contains("1111 m from the one before, 1 s later"),
+        "{e}"
+    );
+    // 1,000 km in a second.
+    let jump = gpx(&format!(
+        "{}{}",
+        pt(40.0, t0, 0.0),
+        pt(49.0, "2020-01-01T00:00:01Z", 0.0)
+    ));
+    assert!(
+        drive(&jump)
+            .unwrap_err()
+            .msg
+            .contains("faster than the 150 m/s")
+    );
+    // Two points 120 years apart, or one in the year 9999: refused before any sample is made.
+    for late in ["2140-01-01T00:00:00Z", "9999-12-31T23:59:59Z"] {
+        let far = gpx(&format!("{}{}", pt(45.0, t0, 0.0), pt(45.001, late, 0.0)));
+        let e = drive(&far).unwrap_err();
+        assert_eq!(e.line, Some(5), "{e}");
+        assert!(
+            e.msg.contains("days after the first point's (line 4)"),
+            "{e}"
+        );
+        assert!(e.msg.contains("at most 2000000 s (23.1 days)"), "{e}");
+    }
+    // 23 days drive (a parked logger), 24 do not.
+    let long = gpx(&format!(
+        "{}{}",
+        pt(45.0, t0, 0.0),
+        pt(45.001, "2020-01-23T00:00:00Z", 0.0)
+    ));
+    assert_eq!(drive(&long).unwrap().duration_s(), 22.0 * 86_400.0);
+    // An elevation glitch: 500 m up over 111 m of road (grade 4.5 over the 50 m window).
+    let steep = gpx(&format!(
+        "{}{}{}",
+        pt(45.0, t0, 0.0),
+        pt(45.001, "2020-01-01T00:00:10Z", 500.0),
+        pt(45.002, "2020-01-01T00:00:20Z", 500.0)
+    ));
+    let e = drive(&steep).unwrap_err();
+    assert!(e.msg.contains("steeper than the 1 (45°)"), "{e}");
+    assert!(matches!(e.line, Some(4 | 5)), "{e}");
+}
+
+/// ISO-8859-1 files are read when they say so; other encodings are refused by name.
+#[test]
+fn latin1_files_are_read_when_declared() {
+    let body = "<gpx><trk><name>Caf\u{e9} M\u{fc}ller</name><trkseg>\n\
+                <trkpt lat=\"45\" lon=\"13\"/><trkpt lat=\"45.001\" lon=\"13\"/>\n\
+                </trkseg></trk></gpx>\n";
+    let latin1: Vec<u8> = format!("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n{body}")
+        .chars()
+        .map(|c| u8::try_from(u32::from(c)).unwrap())
+        .collect();
+    assert!(latin1.contains(&0xe9) && std::str::from_utf8(&latin1).is_err());
+    let t = parse(&decode(&latin1).unwrap()).unwrap();
+    assert_eq!(t.name, "Café Müller");
+    // The same text as UTF-8 (declared so, or not at all, with a byte-order mark).
+    for head in ["<?xml version='1.0' encoding='utf-8'?>\n", "\u{feff}"] {
+        let utf8 = format!("{head}{body}");
+        assert_eq!(
+            parse(&decode(utf8.as_bytes()).unwrap()).unwrap().name,
+            "Café Müller"
+        );
+    }
+    // Latin-1 bytes with no declaration: not UTF-8, at the line of the first bad byte.
+    let bare = &latin1[latin1.iter().position(|&b| b == b'\n').unwrap() + 1..];
+    let e = decode(bare).unwrap_err();
+    assert_eq!(e.line, Some(1), "{e}");
+    assert!(
+        e.msg.contains("not UTF-8") && e.msg.contains("ISO-8859-1"),
+        "{e}"
+    );
+    let e = decode(b"<?xml version=\"1.0\" encoding=\"Shift_JIS\"?><gpx/>").unwrap_err();
+    assert!(e.msg.contains("encoding `Shift_JIS` is not read"), "{e}");
+    let e = decode(&[0xff, 0xfe, b'<', 0]).unwrap_err();
+    assert!(e.msg.contains("UTF-16"), "{e}");
+}
+
+/// Deep nesting is refused at its line (it overflowed roxmltree's stack), and a file of
+/// more points than are read is refused at the first one too many, in one linear pass.
+#[test]
+fn deep_and_huge_files_are_refused_by_their_line() {
+    let deep = gpx(&format!(
+        "<trkpt lat=\"45\" lon=\"13\">\n<extensions>\n{}</trkpt>\n",
+        "<x>".repeat(20_000)
+    ));
+    let e = parse(&deep).unwrap_err();
+    assert!(e.msg.contains("nested more than 256 deep"), "{e}");
+    assert_eq!(e.line, Some(6));
+    let mut pts = String::with_capacity((MAX_POINTS + 1) * 40);
+    for k in 0..=MAX_POINTS {
+        use std::fmt::Write;
+        let _ = writeln!(
+            pts,
+            "<trkpt lat=\"{}\" lon=\"13\"/>",
+            45.0 + k as f64 * 1e-6
+        );
+    }
+    let e = parse(&gpx(&pts)).unwrap_err();
+    assert!(e.msg.contains("too many track points"), "{e}");
+    assert_eq!(e.line, Some(4 + MAX_POINTS));
+}
+
+/// Namespaced names, points in extensions that are not track points, a second track's
+/// name, comments and CDATA read as XML says.
+#[test]
+fn xml_forms_read_as_xml_says() {
+    let text = "<?xml version=\"1.0\"?>\n<!-- a comment -->\n<g:gpx xmlns:g=\"http://www.topografix.com/GPX/1/1\">\n\
+                <g:trk><g:name><![CDATA[A & B]]></g:name><g:trkseg>\n\
+                <g:trkpt lat='45' lon=\"13\"><g:ele>1<!-- m -->0</g:ele><g:extensions><g:trkpt lat=\"1\" lon=\"1\"/></g:extensions></g:trkpt>\n\
+                <g:trkpt lat=\"45.001\" lon=\"13\" note=\"a > b\"><g:ele>2&#48;</g:ele></g:trkpt>\n\
+                </g:trkseg></g:trk><g:trk><g:name>second</g:name></g:trk></g:gpx>\n";
+    let t = parse(text).unwrap();
+    assert_eq!(t.name, "A & B");
+    assert_eq!(t.points.len(), 2);
+    assert_eq!(t.points[0].ele_m, Some(10.0));
+    assert_eq!(t.points[1].ele_m, Some(20.0));
+    assert_eq!((t.points[0].line, t.points[1].line), (5, 6));
+    assert_eq!(t.segments, 1);
 }

@@ -1,0 +1,177 @@
+//! Issue 23 ("Hardening, round 2"): each item's failing input, given to the real binary.
+//! Every one ends with a one-line message naming the file and line (exit 2), or runs to a
+//! finite end; none panics or aborts.
+
+use crate::common::{cabin, fails_with, no_panic, stderr, tmp};
+use std::fmt::Write;
+use std::fs;
+use std::time::{Duration, Instant};
+
+/// Item 5: a heater capacity time constant the fixed step cannot follow panicked
+/// (heat_source.rs:176, exit 101); it is refused by name, and the fastest one taken runs
+/// finite at the longest step.
+#[test]
+fn a_heater_time_constant_the_step_cannot_follow_is_refused() {
+    let d = tmp("ptc-tau");
+    let base = [
+        "play",
+        "--cycle",
+        "udds",
+        "-q",
+        "--set",
+        "ambient.t_c=-10",
+        "--set",
+        "vehicle.powertrain=ev",
+        "--set",
+        "control.mode=auto",
+    ];
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        cabin(&d, &a)
+    };
+    let o = with(&["--set", "ev.ptc_tau_s=0.01"]);
+    fails_with(&o, &["ev.ptc_tau_s = 0.01", "allowed 2 to 3600", "step"]);
+    let o = with(&[
+        "--set",
+        "ev.ptc_tau_s=2",
+        "--set",
+        "sim.dt_s=1",
+        "--summary",
+        "s.json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+    let t = s["t_cabin_final_c"].as_f64().unwrap();
+    // Warmed from −10 °C toward the auto set point.
+    assert!(t > 15.0 && t < 30.0, "{t}");
+}
+
+fn gpx(points: &str) -> String {
+    format!(
+        "<?xml version=\"1.0\"?>\n<gpx version=\"1.1\">\n<trk><trkseg>\n{points}</trkseg></trk>\n</gpx>\n"
+    )
+}
+
+fn pt(lat: f64, time: &str) -> String {
+    format!("<trkpt lat=\"{lat}\" lon=\"13\"><ele>10</ele><time>{time}</time></trkpt>\n")
+}
+
+/// Item 1: routes that aborted the process or ran to NaN with exit 0 are refused at their
+/// line; one in `cycles/` is listed as an error and the listing goes on.
+#[test]
+fn bad_routes_are_refused_at_their_line() {
+    let d = tmp("gpx-bad");
+    let t0 = "2020-01-01T00:00:00Z";
+    let files = [
+        (
+            "far.gpx",
+            gpx(&format!(
+                "{}{}",
+                pt(45.0, t0),
+                pt(45.001, "2140-01-01T00:00:00Z")
+            )),
+            "far.gpx: line 5: <time> is 43829.0 days after the first point's (line 4)",
+        ),
+        (
+            "y9999.gpx",
+            gpx(&format!(
+                "{}{}",
+                pt(45.0, t0),
+                pt(45.001, "9999-12-31T23:59:59Z")
+            )),
+            "y9999.gpx: line 5: <time> is",
+        ),
+        (
+            "jump.gpx",
+            gpx(&format!(
+                "{}{}",
+                pt(40.0, t0),
+                pt(49.0, "2020-01-01T00:00:01Z")
+            )),
+            "jump.gpx: line 5: this point is",
+        ),
+        (
+            "feb31.gpx",
+            gpx(&format!(
+                "{}{}",
+                pt(45.0, t0),
+                pt(45.001, "2020-02-31T00:00:00Z")
+            )),
+            "feb31.gpx: line 5: <time> `2020-02-31T00:00:00Z` has no day 31",
+        ),
+        (
+            "deep.gpx",
+            gpx(&format!(
+                "<trkpt lat=\"45\" lon=\"13\">{}</trkpt>\n",
+                "<e>".repeat(20_000)
+            )),
+            "deep.gpx: line 4: not well-formed XML: elements nested more than 256 deep",
+        ),
+    ];
+    let cycles = d.join("cycles");
+    fs::create_dir_all(&cycles).unwrap();
+    for (name, text, want) in &files {
+        fs::write(d.join(name), text).unwrap();
+        fs::write(cycles.join(name), text).unwrap();
+        let o = cabin(&d, &["play", "--cycle", name, "-q"]);
+        fails_with(&o, &[want]);
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    }
+    // The listing names each bad file and still lists the shipped cycles.
+    let o = cabin(&d, &["cycles"]);
+    no_panic(&o);
+    let all = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert!(all.contains("udds"), "{all}");
+    for (name, ..) in &files {
+        assert!(all.contains(name), "{name} not in: {all}");
+    }
+    // A file in ISO-8859-1 that says so drives.
+    let latin1: Vec<u8> = format!(
+        "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<gpx><trk><name>Z\u{fc}rich</name><trkseg>\n{}{}</trkseg></trk></gpx>\n",
+        pt(45.0, t0),
+        pt(45.001, "2020-01-01T00:00:20Z")
+    )
+    .chars()
+    .map(|c| c as u8)
+    .collect();
+    fs::write(d.join("latin1.gpx"), latin1).unwrap();
+    let o = cabin(
+        &d,
+        &["play", "--cycle", "latin1.gpx", "-q", "--summary", "s.json"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+/// Item 1: a route of a million timed points (11.6 days at 1 Hz, 111 MB) is read in
+/// seconds; the old reader was quadratic in the points (a 2 M-point file took over 10 min).
+#[test]
+fn a_million_point_route_reads_in_seconds() {
+    let d = tmp("gpx-big");
+    let n = 1_000_000;
+    let mut pts = String::with_capacity(n * 110);
+    for k in 0..n {
+        let (day, s) = (1 + k / 86_400, k % 86_400);
+        let _ = writeln!(
+            pts,
+            "<trkpt lat=\"{:.7}\" lon=\"13\"><ele>10</ele><time>2020-01-{day:02}T{:02}:{:02}:{:02}Z</time></trkpt>",
+            45.0 + (k % 2000) as f64 * 1e-4 * if (k / 2000) % 2 == 0 { 1.0 } else { -1.0 }
+                + if (k / 2000) % 2 == 0 { 0.0 } else { 0.2 },
+            s / 3600,
+            (s / 60) % 60,
+            s % 60
+        );
+    }
+    fs::create_dir_all(d.join("cycles")).unwrap();
+    fs::write(d.join("cycles/big.gpx"), gpx(&pts)).unwrap();
+    drop(pts);
+    let start = Instant::now();
+    let o = cabin(&d, &["cycles", "--json"]);
+    let took = start.elapsed();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let listing = String::from_utf8_lossy(&o.stdout);
+    assert!(listing.contains("big.gpx"), "{listing}");
+    assert!(took < Duration::from_secs(60), "{took:?}");
+    let _ = fs::remove_dir_all(&d);
+}
