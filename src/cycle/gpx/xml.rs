@@ -4,8 +4,9 @@
 //! `<` or `&`) in one pass over the text, keeps only the stack of open element names (its
 //! depth bounded before it grows), and finds a line number by counting newlines forward from
 //! the last one found, so reading is linear in the file's size however many points it has.
-//! (roxmltree, used before, builds the whole tree, recurses on nesting, and each of its
-//! text-position lookups scans from the start: quadratic in the points.)
+//! (roxmltree, used before, built the whole tree, overflowed its stack on 20,000 nested
+//! elements, and each of its text-position lookups scanned from the start: quadratic in the
+//! points.)
 
 use std::borrow::Cow;
 
