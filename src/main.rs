@@ -232,6 +232,10 @@ enum Cmd {
         /// Worker threads for the many-run cases (default: every core).
         #[arg(long)]
         jobs: Option<usize>,
+        /// One line per check, the published figure beside the model's (about 135 columns;
+        /// the default fits 80, the published figure under each row).
+        #[arg(long)]
+        wide: bool,
     },
     /// Every settable key with its unit, allowed range and default; the climates and the
     /// procedures.
@@ -569,7 +573,7 @@ fn run(cli: Cli) -> Result<ExitCode, Fail> {
             }
             Ok(status(&stop))
         }
-        Some(Cmd::Validate { only, jobs }) => {
+        Some(Cmd::Validate { only, jobs, wide }) => {
             use cabin::validate;
             let cases: Vec<_> = validate::cases()
                 .into_iter()
@@ -584,7 +588,12 @@ fn run(cli: Cli) -> Result<ExitCode, Fail> {
                     .unwrap_or(1)
             });
             let rows = validate::run(&cases, &cycles_dir, jobs);
-            print!("{}", validate::table(&rows));
+            let report = if wide {
+                validate::table_wide(&rows)
+            } else {
+                validate::table(&rows)
+            };
+            out(&report)?;
             Ok(if rows.iter().all(|r| r.pass) {
                 ExitCode::SUCCESS
             } else {

@@ -658,7 +658,93 @@ fn band(lo: f64, hi: f64) -> String {
 }
 
 /// The report: model against published values with the band and pass/fail, one line a check.
+/// The report at 80 columns: one line per check — case, figure, the model's value, the band
+/// with its unit, pass or FAIL — and under it, indented, what was published and (for a check
+/// that could not run) why; the cases' notes wrapped under the table.
 pub fn table(rows: &[Row]) -> String {
+    let cells: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| {
+            let model = match &r.model {
+                Ok(x) => format!("{x:.4}"),
+                Err(_) => "—".to_string(),
+            };
+            (
+                model,
+                format!("{} {}", band(r.lo, r.hi), r.unit)
+                    .trim_end()
+                    .to_string(),
+            )
+        })
+        .collect();
+    let width = |f: &dyn Fn(usize) -> usize, head: &str| {
+        (0..rows.len())
+            .map(f)
+            .chain([head.chars().count()])
+            .max()
+            .unwrap_or(0)
+    };
+    let wc = width(&|i| rows[i].case.chars().count(), "case");
+    let wf = width(&|i| rows[i].label.chars().count(), "figure");
+    let wm = width(&|i| cells[i].0.chars().count(), "model");
+    let wb = width(&|i| cells[i].1.chars().count(), "band");
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{:<wc$} {:<wf$} {:>wm$} {:>wb$} result",
+        "case", "figure", "model", "band"
+    );
+    let indent = " ".repeat(wc + 1);
+    for (r, (model, band)) in rows.iter().zip(&cells) {
+        let result = if r.pass { "pass" } else { "FAIL" };
+        let _ = writeln!(
+            o,
+            "{:<wc$} {:<wf$} {model:>wm$} {band:>wb$} {result}",
+            r.case, r.label
+        );
+        wrap_into(&mut o, &format!("published: {}", r.published), &indent);
+        if let Err(why) = &r.model {
+            wrap_into(&mut o, &format!("no figure: {why}"), &indent);
+        }
+    }
+    let mut noted: Vec<&str> = Vec::new();
+    for r in rows.iter().filter(|r| !r.note.is_empty()) {
+        if !noted.contains(&r.case) {
+            noted.push(r.case);
+            wrap_into(&mut o, &format!("{}: {}", r.case, r.note), "  ");
+        }
+    }
+    let passed = rows.iter().filter(|r| r.pass).count();
+    let _ = writeln!(o, "{passed} of {} checks pass", rows.len());
+    o
+}
+
+/// The width `cabin validate` keeps to.
+pub const COLUMNS: usize = 80;
+
+/// `text` as lines of at most [`COLUMNS`] characters, each starting with `indent`, broken
+/// at spaces (a word longer than a line stands alone).
+fn wrap_into(o: &mut String, text: &str, indent: &str) {
+    let room = COLUMNS.saturating_sub(indent.chars().count()).max(20);
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let n = line.chars().count();
+        if n > 0 && n + 1 + word.chars().count() > room {
+            let _ = writeln!(o, "{indent}{line}");
+            line.clear();
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        let _ = writeln!(o, "{indent}{line}");
+    }
+}
+
+/// The report with everything on one line per check (`--wide`: about 135 columns).
+pub fn table_wide(rows: &[Row]) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,

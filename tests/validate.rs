@@ -27,8 +27,9 @@ const EXPECTED: [(&str, &str, bool); 12] = [
 fn validate_reports_each_case_as_on_main() {
     let out = cabin(Path::new(env!("CARGO_MANIFEST_DIR")), &["validate"]);
     let text = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = text.lines().collect();
     let mut seen = 0;
-    for line in text.lines().skip(1) {
+    for (i, line) in lines.iter().enumerate().skip(1) {
         let Some((case, rest)) = line.split_once(' ') else {
             continue;
         };
@@ -39,15 +40,21 @@ fn validate_reports_each_case_as_on_main() {
             continue;
         };
         seen += 1;
-        let passes = line.ends_with("  pass");
+        let passes = line.ends_with(" pass");
         assert!(
-            passes || line.contains("  FAIL"),
-            "no verdict on {case} / {figure}: {line}"
+            passes || line.ends_with(" FAIL"),
+            "no verdict at the end of {case} / {figure}: {line}"
         );
         assert_eq!(passes, want, "{case} / {figure} changed:\n{line}\n\n{text}");
-        // Every line shows the band and the published figure beside the model's.
-        if line.contains("not runnable") {
-            assert!(!passes && line.contains("FAIL (not runnable"), "{line}");
+        // Under each row, what was published; under a check that could not run, why.
+        let below = lines.get(i + 1).copied().unwrap_or("");
+        assert!(
+            below.trim_start().starts_with("published: "),
+            "{line}\n{below}"
+        );
+        if !passes && line.contains(" — ") {
+            let why = lines.get(i + 2).copied().unwrap_or("");
+            assert!(why.trim_start().starts_with("no figure: "), "{line}\n{why}");
         }
     }
     assert_eq!(
@@ -55,6 +62,14 @@ fn validate_reports_each_case_as_on_main() {
         EXPECTED.len(),
         "checks missing from the report:\n{text}"
     );
+    // At 80 columns no line wraps (issue 24: rows were ~135 wide, pass/fail mid-line).
+    for l in &lines {
+        assert!(
+            l.chars().count() <= 80,
+            "{} columns: {l}",
+            l.chars().count()
+        );
+    }
     let all_pass = EXPECTED.iter().all(|e| e.2);
     assert_eq!(
         out.status.code(),
@@ -74,12 +89,22 @@ fn validate_runs_one_case_and_refuses_an_unknown_one() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = cabin(dir, &["validate", "--only", "ev_mild"]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(text.lines().count(), 3, "{text}");
+    // The header, the check, what was published, the count.
+    assert_eq!(text.lines().count(), 4, "{text}");
     assert!(
         text.contains("ev_mild") && text.contains("1 of 1 checks pass"),
         "{text}"
     );
     assert_eq!(out.status.code(), Some(0));
+    // --wide: the published figure on the check's own line, before the verdict.
+    let out = cabin(dir, &["validate", "--only", "ev_mild", "--wide"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.lines().count(), 3, "{text}");
+    let row = text.lines().nth(1).unwrap();
+    assert!(
+        row.contains("blower only") && row.ends_with("  pass"),
+        "{row}"
+    );
     let out = cabin(dir, &["validate", "--only", "nothing_like_this"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no validation case"));
