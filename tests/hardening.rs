@@ -175,3 +175,66 @@ fn a_million_point_route_reads_in_seconds() {
     assert!(took < Duration::from_secs(60), "{took:?}");
     let _ = fs::remove_dir_all(&d);
 }
+
+/// The shipped EPW with `f(field index, value) -> new value` applied to every record.
+fn epw_with(edit: impl Fn(usize, &str) -> String) -> String {
+    let t = fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/cycles/weather/USA_IL_Chicago-OHare.Intl.AP.725300_TMY3.epw"
+    ))
+    .unwrap();
+    t.lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i < 8 {
+                return l.to_string();
+            }
+            l.split(',')
+                .enumerate()
+                .map(|(k, v)| edit(k, v))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Item 2: weather that ran to NaN with exit 0 is refused with the reason, records with a
+/// field too many or too few are refused at their line, and an endless input is read no
+/// further than the size limit.
+#[test]
+fn weather_at_its_edges_is_refused_with_the_reason() {
+    let d = tmp("weather-edges");
+    let hot = epw_with(|k, v| match k {
+        6 => "70".into(),
+        9 => "31000".into(),
+        _ => v.into(),
+    });
+    fs::write(d.join("hot.epw"), hot).unwrap();
+    let sun = epw_with(|k, v| if k == 13 { "9998".into() } else { v.into() });
+    fs::write(d.join("sun.epw"), sun).unwrap();
+    let wide = epw_with(|k, v| if k == 34 { format!("{v},0") } else { v.into() });
+    fs::write(d.join("wide.epw"), wide).unwrap();
+    for (file, want) in [
+        (
+            "hot.epw",
+            "hot.epw: line 9: field `Dry Bulb Temperature`: 70 is out of range (allowed -70 to 60): the highest",
+        ),
+        (
+            "sun.epw",
+            "sun.epw: line 9: field `Global Horizontal Radiation`: 9998 is out of range (allowed 0 to 1500)",
+        ),
+        (
+            "wide.epw",
+            "wide.epw: line 9: a record has 35 fields, found 36",
+        ),
+        (
+            "/dev/zero",
+            "/dev/zero: larger than the 64 MB an input of this kind may be",
+        ),
+    ] {
+        let o = cabin(&d, &["play", "--cycle", "udds", "-q", "--weather", file]);
+        fails_with(&o, &[want]);
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    }
+}

@@ -4,7 +4,8 @@
 //! Converter, "EnergyPlus Weather File (EPW) Data Dictionary").
 
 use super::{
-    Column, Format, Location, NQ, Q, Raw, Weather, WeatherError, check_count, err, in_range, names,
+    Column, Format, Location, MAX_ELEVATION_M, NQ, Q, Raw, WHY_AIR_C, WHY_ELEVATION, WHY_P,
+    WHY_SUN, Weather, WeatherError, check_count, check_fields, err, in_range, in_range_why, names,
     number,
 };
 
@@ -28,8 +29,9 @@ const FIELDS: [Field; NQ] = [
             name: "Dry Bulb Temperature",
             q: Q::Dry,
             lo: -70.0,
-            hi: 70.0,
+            hi: 60.0,
             scale: 1.0,
+            why: WHY_AIR_C,
         },
     },
     Field {
@@ -39,8 +41,9 @@ const FIELDS: [Field; NQ] = [
             name: "Dew Point Temperature",
             q: Q::Dew,
             lo: -70.0,
-            hi: 70.0,
+            hi: 60.0,
             scale: 1.0,
+            why: WHY_AIR_C,
         },
     },
     Field {
@@ -52,6 +55,7 @@ const FIELDS: [Field; NQ] = [
             lo: 0.0,
             hi: 110.0,
             scale: 0.01,
+            why: "",
         },
     },
     Field {
@@ -60,9 +64,10 @@ const FIELDS: [Field; NQ] = [
         col: Column {
             name: "Atmospheric Station Pressure",
             q: Q::P,
-            lo: 31_000.0,
-            hi: 120_000.0,
+            lo: 50_000.0,
+            hi: 110_000.0,
             scale: 1.0,
+            why: WHY_P,
         },
     },
     Field {
@@ -72,8 +77,9 @@ const FIELDS: [Field; NQ] = [
             name: "Global Horizontal Radiation",
             q: Q::Ghi,
             lo: 0.0,
-            hi: 9999.0,
+            hi: 1500.0,
             scale: 1.0,
+            why: WHY_SUN,
         },
     },
     Field {
@@ -83,8 +89,9 @@ const FIELDS: [Field; NQ] = [
             name: "Direct Normal Radiation",
             q: Q::Dni,
             lo: 0.0,
-            hi: 9999.0,
+            hi: 1500.0,
             scale: 1.0,
+            why: WHY_SUN,
         },
     },
     Field {
@@ -94,8 +101,9 @@ const FIELDS: [Field; NQ] = [
             name: "Diffuse Horizontal Radiation",
             q: Q::Dhi,
             lo: 0.0,
-            hi: 9999.0,
+            hi: 1500.0,
             scale: 1.0,
+            why: WHY_SUN,
         },
     },
     Field {
@@ -107,6 +115,7 @@ const FIELDS: [Field; NQ] = [
             lo: 0.0,
             hi: 360.0,
             scale: 1.0,
+            why: "",
         },
     },
     Field {
@@ -118,12 +127,13 @@ const FIELDS: [Field; NQ] = [
             lo: 0.0,
             hi: 40.0,
             scale: 1.0,
+            why: "",
         },
     },
 ];
 
-/// Fields a record must have to reach the wind speed.
-const MIN_FIELDS: usize = 22;
+/// Fields in a record: year to minute, the source and uncertainty flags, and the 29 values.
+const RECORD_FIELDS: usize = 35;
 
 pub fn parse(file: &str, text: &str) -> Result<Weather, WeatherError> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
@@ -185,17 +195,7 @@ pub fn parse(file: &str, text: &str) -> Result<Weather, WeatherError> {
         check_count(file, ln, raws.len())?;
         fields.clear();
         fields.extend(l.split(','));
-        if fields.len() < MIN_FIELDS {
-            return Err(err(
-                file,
-                Some(ln),
-                None,
-                format!(
-                    "missing field: a record has 35 fields (at least {MIN_FIELDS} are read), found {}",
-                    fields.len()
-                ),
-            ));
-        }
+        check_fields(file, ln, fields.len(), RECORD_FIELDS, "a record", None)?;
         let int = |i: usize, name: &str, lo: f64, hi: f64| -> Result<u32, WeatherError> {
             let x = number(file, ln, name, fields[i])?;
             if x.fract() != 0.0 {
@@ -241,17 +241,7 @@ fn location(file: &str, line: &str) -> Result<Location, WeatherError> {
             "not an EPW file: the first line must be LOCATION,City,State,Country,Source,WMO,Latitude,Longitude,TimeZone,Elevation",
         ));
     }
-    if f.len() < LOCATION_FIELDS {
-        return Err(err(
-            file,
-            Some(1),
-            None,
-            format!(
-                "missing field: LOCATION has {LOCATION_FIELDS} fields, found {}",
-                f.len()
-            ),
-        ));
-    }
+    check_fields(file, 1, f.len(), LOCATION_FIELDS, "LOCATION", None)?;
     let num = |i: usize, name: &str, lo: f64, hi: f64| -> Result<f64, WeatherError> {
         let x = number(file, 1, name, f[i])?;
         in_range(file, 1, name, x, lo, hi)
@@ -266,6 +256,14 @@ fn location(file: &str, line: &str) -> Result<Location, WeatherError> {
         latitude_deg: num(6, "Latitude", -90.0, 90.0)?,
         longitude_deg: num(7, "Longitude", -180.0, 180.0)?,
         utc_offset_h: num(8, "TimeZone", -12.0, 14.0)?,
-        elevation_m: num(9, "Elevation", -1000.0, 9999.9)?,
+        elevation_m: in_range_why(
+            file,
+            1,
+            "Elevation",
+            number(file, 1, "Elevation", f[9])?,
+            -1000.0,
+            MAX_ELEVATION_M,
+            WHY_ELEVATION,
+        )?,
     })
 }

@@ -303,7 +303,20 @@ pub(crate) struct Column {
     pub lo: f64,
     pub hi: f64,
     pub scale: f64,
+    /// Why the limits are where they are, when narrower than the format's own (every value
+    /// inside them runs to a finite end; the message gives this after the range).
+    pub why: &'static str,
 }
+
+/// The reasons for the limits both readers narrow from the EPW dictionary's.
+pub(crate) const WHY_AIR_C: &str = "the highest air temperature ever measured is 56.7 °C";
+pub(crate) const WHY_P: &str =
+    "the model's range (ambient.p_pa): 50 kPa is about 5,600 m up, above the highest roads";
+pub(crate) const WHY_SUN: &str = "the sun gives at most 1,412 W/m² above the atmosphere (the format's 9,999 is its missing code)";
+/// The highest station: its standard atmosphere (50.5 kPa) is within the pressure limit.
+pub(crate) const MAX_ELEVATION_M: f64 = 5500.0;
+pub(crate) const WHY_ELEVATION: &str =
+    "the standard atmosphere above 5,500 m is below the 50 kPa the model takes";
 
 impl Column {
     /// This column's value in a record's field `text`: `None` when `missing` says the number
@@ -320,7 +333,7 @@ impl Column {
             return Ok(None);
         }
         Ok(Some(
-            in_range(file, line, self.name, x, self.lo, self.hi)? * self.scale,
+            in_range_why(file, line, self.name, x, self.lo, self.hi, self.why)? * self.scale,
         ))
     }
 }
@@ -368,20 +381,16 @@ impl Weather {
     /// CSV otherwise.
     pub fn load(p: &Path) -> Result<Weather, WeatherError> {
         let file = p.display().to_string();
-        let size = std::fs::metadata(p)
-            .map_err(|e| err(&file, None, None, e.to_string()))?
-            .len();
-        if size > MAX_FILE_BYTES {
-            return Err(err(
+        // Read no further than the limit whatever the file is (`/dev/zero`, a pipe).
+        let bytes = crate::check::read_bytes(p, MAX_FILE_BYTES).map_err(|e| {
+            let msg = e.strip_prefix(&format!("{file}: ")).unwrap_or(&e);
+            err(
                 &file,
                 None,
                 None,
-                format!(
-                    "{size} bytes is too large for a weather file (at most {MAX_FILE_BYTES}; a year of hourly EPW is about 1.6 MB)"
-                ),
-            ));
-        }
-        let bytes = std::fs::read(p).map_err(|e| err(&file, None, None, e.to_string()))?;
+                format!("{msg} (a year of hourly EPW is about 1.6 MB)"),
+            )
+        })?;
         // EPW files from some converters are Latin-1 in their place names: decode lossily
         // rather than refuse (the numbers are ASCII).
         let text = String::from_utf8_lossy(&bytes);
@@ -806,15 +815,62 @@ pub(crate) fn in_range(
     lo: f64,
     hi: f64,
 ) -> Result<f64, WeatherError> {
+    in_range_why(file, line, field, x, lo, hi, "")
+}
+
+/// [`in_range`] with the reason for the range after it (none when `why` is empty).
+pub(crate) fn in_range_why(
+    file: &str,
+    line: usize,
+    field: &str,
+    x: f64,
+    lo: f64,
+    hi: f64,
+    why: &str,
+) -> Result<f64, WeatherError> {
     if x >= lo && x <= hi {
         Ok(x)
     } else {
+        let why = if why.is_empty() {
+            String::new()
+        } else {
+            format!(": {why}")
+        };
         Err(err(
             file,
             Some(line),
             Some(field),
-            format!("{x} is out of range (allowed {lo} to {hi})"),
+            format!("{x} is out of range (allowed {lo} to {hi}){why}"),
         ))
+    }
+}
+
+/// A record with other than `want` fields, named by its line: a field too few or too many
+/// moves every value after it into the wrong column, so neither is read.
+pub(crate) fn check_fields(
+    file: &str,
+    line: usize,
+    found: usize,
+    want: usize,
+    what: &str,
+    next: Option<&str>,
+) -> Result<(), WeatherError> {
+    match found.cmp(&want) {
+        std::cmp::Ordering::Equal => Ok(()),
+        std::cmp::Ordering::Less => Err(err(
+            file,
+            Some(line),
+            next,
+            format!("missing field: {what} has {want} fields, found {found}"),
+        )),
+        std::cmp::Ordering::Greater => Err(err(
+            file,
+            Some(line),
+            None,
+            format!(
+                "{what} has {want} fields, found {found} (a comma too many moves every value after it)"
+            ),
+        )),
     }
 }
 

@@ -277,7 +277,7 @@ fn bad_epw_files_name_line_and_field() {
     assert_eq!(
         e.to_string(),
         format!(
-            "bad.epw: line {}: field `Dry Bulb Temperature`: 75 is out of range (allowed -70 to 70)",
+            "bad.epw: line {}: field `Dry Bulb Temperature`: 75 is out of range (allowed -70 to 60): the highest air temperature ever measured is 56.7 °C",
             first + 10
         )
     );
@@ -314,6 +314,62 @@ fn bad_epw_files_name_line_and_field() {
     let e = case(cut.join("\n"));
     assert_eq!(e.line, Some(first + 5));
     assert!(e.msg.starts_with("missing field"));
+    // Exactly 35 fields: 34 or 36 would move every value after the gap (issue 23).
+    for (keep, extra, found) in [(34, "", 34), (35, ",0", 36), (22, "", 22)] {
+        let odd: Vec<String> = t
+            .lines()
+            .enumerate()
+            .map(|(i, l)| {
+                if i == first + 6 {
+                    let f: Vec<&str> = l.split(',').take(keep).collect();
+                    format!("{}{extra}", f.join(","))
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect();
+        let e = case(odd.join("\n"));
+        assert_eq!(e.line, Some(first + 7), "{e}");
+        assert!(
+            e.msg.contains(&format!("has 35 fields, found {found}")),
+            "{e}"
+        );
+    }
+    let e = case(t.replacen(",201.0", ",201.0,0", 1));
+    assert!(e.msg.contains("LOCATION has 10 fields, found 11"), "{e}");
+}
+
+/// Values inside the dictionary's limits that ran to NaN (issue 23) are refused with the
+/// reason for the narrower limit: 70 °C, 31 kPa, 9,998 W/m², 9,999.9 m with no pressure.
+#[test]
+fn limits_are_narrowed_with_their_reason() {
+    let t = text(EPW);
+    let first = 9;
+    let case = |s: String| Weather::parse("w.epw", &s).unwrap_err();
+    for (field, v, name, why) in [
+        (6, "70", "Dry Bulb Temperature", "56.7 °C"),
+        (7, "61", "Dew Point Temperature", "56.7 °C"),
+        (9, "31000", "Atmospheric Station Pressure", "50 kPa"),
+        (13, "9998", "Global Horizontal Radiation", "1,412 W/m²"),
+        (14, "1501", "Direct Normal Radiation", "1,412 W/m²"),
+        (15, "1501", "Diffuse Horizontal Radiation", "1,412 W/m²"),
+    ] {
+        let e = case(edit(&t, first, &[42], field, v));
+        assert_eq!((e.line, e.field.as_deref()), (Some(first + 42), Some(name)));
+        assert!(e.msg.contains(why), "{e}");
+    }
+    let all: Vec<usize> = (0..HOURS_PER_YEAR).collect();
+    let no_p = edit(&t, first, &all, 9, "999999");
+    let e = case(no_p.replacen(",201.0", ",9999.9", 1));
+    assert_eq!((e.line, e.field.as_deref()), (Some(1), Some("Elevation")));
+    assert!(
+        e.msg.contains("allowed -1000 to 5500") && e.msg.contains("50 kPa"),
+        "{e}"
+    );
+    // At the edges the file is read (the run at them is tests/hardening.rs's).
+    let edge = edit(&edit(&t, first, &[7], 6, "60"), first, &[8], 9, "50000");
+    let w = Weather::parse("w.epw", &edge).unwrap();
+    assert_eq!((w.hours[7].t_dry_c, w.hours[8].p_pa), (60.0, 50_000.0));
 }
 
 #[test]
@@ -358,6 +414,21 @@ fn tmy3_flags_and_errors() {
     assert_eq!((e.line, e.field.as_deref()), (Some(1), Some("latitude")));
     let e = Weather::parse("bad.csv", "").unwrap_err();
     assert!(e.msg.starts_with("empty file"));
+    // A record with a field more than the columns is refused at its line.
+    let mut lines: Vec<String> = t.lines().map(str::to_string).collect();
+    lines[first + 9].push_str(",7");
+    let e = Weather::parse("bad.csv", &lines.join("\n")).unwrap_err();
+    assert_eq!(e.line, Some(first + 10));
+    assert!(e.msg.contains("has 71 fields, found 72"), "{e}");
+    let e = Weather::parse(
+        "bad.csv",
+        &edit(&t, first, &[9], col("Pressure (mbar)"), "310"),
+    )
+    .unwrap_err();
+    assert!(
+        e.msg.contains("allowed 500 to 1100") && e.msg.contains("50 kPa"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -5,8 +5,9 @@
 //! Manual for TMY3 Data Sets*, NREL/TP-581-43156 (2008), and the NSRDB's flag tables.
 
 use super::{
-    Column, Format, Location, NQ, Q, Raw, Weather, WeatherError, check_count, err, in_range,
-    number, split_quoted,
+    Column, Format, Location, MAX_ELEVATION_M, NQ, Q, Raw, WHY_AIR_C, WHY_ELEVATION, WHY_P,
+    WHY_SUN, Weather, WeatherError, check_count, check_fields, err, in_range, in_range_why, number,
+    split_quoted,
 };
 
 /// The NSRDB's code for a missing value.
@@ -19,15 +20,17 @@ const COLUMNS: [Column; NQ] = [
         name: "Dry-bulb (C)",
         q: Q::Dry,
         lo: -70.0,
-        hi: 70.0,
+        hi: 60.0,
         scale: 1.0,
+        why: WHY_AIR_C,
     },
     Column {
         name: "Dew-point (C)",
         q: Q::Dew,
         lo: -70.0,
-        hi: 70.0,
+        hi: 60.0,
         scale: 1.0,
+        why: WHY_AIR_C,
     },
     Column {
         name: "RHum (%)",
@@ -35,34 +38,39 @@ const COLUMNS: [Column; NQ] = [
         lo: 0.0,
         hi: 110.0,
         scale: 0.01,
+        why: "",
     },
     Column {
         name: "Pressure (mbar)",
         q: Q::P,
-        lo: 310.0,
-        hi: 1200.0,
+        lo: 500.0,
+        hi: 1100.0,
         scale: 100.0,
+        why: WHY_P,
     },
     Column {
         name: "GHI (W/m^2)",
         q: Q::Ghi,
         lo: 0.0,
-        hi: 9999.0,
+        hi: 1500.0,
         scale: 1.0,
+        why: WHY_SUN,
     },
     Column {
         name: "DNI (W/m^2)",
         q: Q::Dni,
         lo: 0.0,
-        hi: 9999.0,
+        hi: 1500.0,
         scale: 1.0,
+        why: WHY_SUN,
     },
     Column {
         name: "DHI (W/m^2)",
         q: Q::Dhi,
         lo: 0.0,
-        hi: 9999.0,
+        hi: 1500.0,
         scale: 1.0,
+        why: WHY_SUN,
     },
     Column {
         name: "Wdir (degrees)",
@@ -70,6 +78,7 @@ const COLUMNS: [Column; NQ] = [
         lo: 0.0,
         hi: 360.0,
         scale: 1.0,
+        why: "",
     },
     Column {
         name: "Wspd (m/s)",
@@ -77,6 +86,7 @@ const COLUMNS: [Column; NQ] = [
         lo: 0.0,
         hi: 40.0,
         scale: 1.0,
+        why: "",
     },
 ];
 
@@ -128,18 +138,8 @@ pub fn parse(file: &str, text: &str) -> Result<Weather, WeatherError> {
         check_count(file, ln, raws.len())?;
         fields.clear();
         fields.extend(l.split(','));
-        if fields.len() < names.len() {
-            return Err(err(
-                file,
-                Some(ln),
-                names.get(fields.len()).map(String::as_str),
-                format!(
-                    "missing field: expected {} fields, found {}",
-                    names.len(),
-                    fields.len()
-                ),
-            ));
-        }
+        let next = names.get(fields.len()).map(String::as_str);
+        check_fields(file, ln, fields.len(), names.len(), "a record", next)?;
         let (month, day) = date(file, ln, fields[i_date])?;
         let hour = time(file, ln, fields[i_time])?;
         let mut values = [None; NQ];
@@ -171,18 +171,14 @@ fn location(file: &str, line: &str) -> Result<Location, WeatherError> {
         "longitude",
         "altitude",
     ];
-    if f.len() < NAMES.len() {
-        return Err(err(
-            file,
-            Some(1),
-            None,
-            format!(
-                "missing field: the site line of a TMY3 file has {} fields (USAF, name, state, time zone, latitude, longitude, elevation), found {}",
-                NAMES.len(),
-                f.len()
-            ),
-        ));
-    }
+    check_fields(
+        file,
+        1,
+        f.len(),
+        NAMES.len(),
+        "the site line (USAF, name, state, time zone, latitude, longitude, elevation)",
+        None,
+    )?;
     let num = |i: usize, lo: f64, hi: f64| -> Result<f64, WeatherError> {
         let x = number(file, 1, NAMES[i], &f[i])?;
         in_range(file, 1, NAMES[i], x, lo, hi)
@@ -192,7 +188,15 @@ fn location(file: &str, line: &str) -> Result<Location, WeatherError> {
         utc_offset_h: num(3, -12.0, 14.0)?,
         latitude_deg: num(4, -90.0, 90.0)?,
         longitude_deg: num(5, -180.0, 180.0)?,
-        elevation_m: num(6, -1000.0, 9999.9)?,
+        elevation_m: in_range_why(
+            file,
+            1,
+            NAMES[6],
+            number(file, 1, NAMES[6], &f[6])?,
+            -1000.0,
+            MAX_ELEVATION_M,
+            WHY_ELEVATION,
+        )?,
     })
 }
 
