@@ -390,3 +390,96 @@ fn a_restart_starts_the_wall_clock_over() {
     let wall = a.summary.as_ref().unwrap().wall_s;
     assert!(wall < 0.4, "{wall} s: counted from the launch");
 }
+
+/// What the dashboard calls ignored (`auto`, `unused`) is what the model ignores: in each
+/// mode, changing an ignored control leaves the run bit for bit as it was, and changing a
+/// used one changes it (on the lap, 30 °C, from the defaults: every control matters there;
+/// a set-point of 29 °C keeps ideal mode off its capacity limit).
+#[test]
+fn the_dashboard_dims_what_the_mode_ignores() {
+    use cabin::physics::control::ControlMode;
+    use cabin::settings::Setting;
+    use cabin::tui::app::{CONTROLS, Control, ignored_by};
+    let run = |mode: ControlMode, change: Option<Setting>| {
+        let mut e = cabin::engine::Engine::new(
+            Config::default(),
+            cycle::load("lap", Path::new("cycles")).unwrap(),
+        )
+        .unwrap();
+        e.apply(&Setting::Mode(mode)).unwrap();
+        if let Some(s) = change {
+            e.apply(&s).unwrap();
+        }
+        let mut trace = Vec::new();
+        for _ in 0..600 {
+            e.advance();
+            let s = e.signals();
+            trace.push((
+                s.t_cabin_c.to_bits(),
+                s.rh_cabin.to_bits(),
+                s.t_vent_c.to_bits(),
+            ));
+        }
+        trace
+    };
+    for mode in ControlMode::ALL {
+        let base = run(mode, None);
+        for c in CONTROLS {
+            let change = match c {
+                Control::AmbientT => Setting::AmbientT(20.0),
+                Control::AmbientRh => Setting::AmbientRh(0.9),
+                Control::Fan => Setting::Fan(0.12),
+                Control::Heat => Setting::Heat(0.8),
+                Control::Ac => Setting::Ac(false),
+                Control::Recirc => Setting::Recirc(true),
+                Control::Setpoint => Setting::Setpoint(29.0),
+            };
+            let same = run(mode, Some(change)) == base;
+            assert_eq!(
+                same,
+                ignored_by(mode, c).is_some(),
+                "{} mode, {c:?}: the run {} but the dashboard says {:?}",
+                mode.name(),
+                if same { "does not change" } else { "changes" },
+                ignored_by(mode, c)
+            );
+        }
+    }
+}
+
+/// The dashboard's states are the model's: AC on at −15 °C with the compressor idle reads
+/// `on → compr. off` and `compressor off`; in ideal mode the heat dial and AC say `(unused)`.
+#[test]
+fn the_dashboard_shows_the_model_s_states() {
+    let cfg = cabin::play::build_config(&[], &["ambient.t_c=-15".into()]).unwrap();
+    let c = cycle::load("lap", Path::new("cycles")).unwrap();
+    let mut a = App::new(cfg, c, Path::new("cycles")).unwrap();
+    for _ in 0..50 {
+        a.step_once();
+    }
+    let s = render(&a, 80, 24);
+    // The coil has nothing to cool at −15 °C: the switch is on, the compressor idle.
+    assert_eq!(a.signals().out.flows.p_compressor_w, 0.0);
+    assert!(a.engine.params().hvac.ac);
+    assert!(s.contains("AC         on → compr. off"), "{s}");
+    assert!(s.contains("compressor off"), "{s}");
+    // At 30 °C it runs, and the row says how hard.
+    for _ in 0..45 {
+        a.handle(Action::AmbientUp);
+    }
+    for _ in 0..50 {
+        a.step_once();
+    }
+    let kw = a.signals().out.flows.p_compressor_w / 1e3;
+    assert!(kw > 0.0);
+    let s = render(&a, 80, 24);
+    assert!(s.contains(&format!("compressor {kw:.1} kW")), "{s}");
+    assert!(s.contains("AC         on "), "{s}");
+    a.handle(Action::Mode); // auto
+    a.handle(Action::Mode); // ideal
+    a.step_once();
+    let s = render(&a, 80, 24);
+    assert!(s.contains("heat dial  0.0 (unused)"), "{s}");
+    assert!(s.contains("AC         on (unused)"), "{s}");
+    assert!(!s.contains("set-point  22.0 °C (unused)"), "{s}");
+}

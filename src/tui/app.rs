@@ -41,6 +41,26 @@ pub const CONTROLS: [Control; 7] = [
     Control::Setpoint,
 ];
 
+/// What the current control mode makes of a dashboard control: `None` when the model
+/// takes the setting, else the word the dashboard shows it with — `auto` where the
+/// controller runs it (auto mode's fan and blend door), `unused` where nothing does (the
+/// set-point in manual; the heat dial and AC switch in ideal mode, whose source replaces coil
+/// and core; all but the ambient and the flap in off mode, where recirculation still closes
+/// the fresh-air intake). Auto mode still takes the AC switch (it allows the compressor) and
+/// recirculation (it asks for it). A test holds this against
+/// the model: changing an ignored control leaves the run unchanged.
+pub fn ignored_by(mode: ControlMode, c: Control) -> Option<&'static str> {
+    use Control::*;
+    match (mode, c) {
+        (_, AmbientT | AmbientRh) => None,
+        (ControlMode::Manual, Setpoint) => Some("unused"),
+        (ControlMode::Auto, Fan | Heat) => Some("auto"),
+        (ControlMode::Ideal, Heat | Ac) => Some("unused"),
+        (ControlMode::Off, Fan | Heat | Ac | Setpoint) => Some("unused"),
+        _ => None,
+    }
+}
+
 /// One sample of the charts' history.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {

@@ -1,8 +1,7 @@
 //! The heat balance at a glance, the HVAC dashboard and the energy so far.
 
-use crate::physics::control::ControlMode;
 use crate::physics::load::Load;
-use crate::tui::app::{App, CONTROLS, Control};
+use crate::tui::app::{App, CONTROLS, Control, ignored_by};
 use crate::tui::theme::Theme;
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -65,82 +64,83 @@ pub fn loads(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     );
 }
 
-/// The Simscape dashboard: the controls as set, the selected one highlighted. Where the
+/// The Simscape dashboard: the controls as set, the selected one highlighted. A control the
+/// current mode ignores is dimmed and says so (`auto`, `unused`: [`ignored_by`]); where the
 /// controller runs something other than the setting (auto mode's fan, blend door, compressor
-/// and recirculation), the row says what runs; the last row shows the vent and compressor.
+/// and recirculation), the row says what runs. States come from the model's signals: the
+/// compressor runs when it draws power, not when the switch is on.
 pub fn dashboard(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let cfg = app.engine.params();
     let sig = app.signals();
     let o = &sig.out;
     let mode = cfg.control.mode;
     let on_off = |b: bool| if b { "on" } else { "off" };
+    let compressor_w = o.flows.p_compressor_w;
+    let compressing = compressor_w > 0.0;
     let mut lines = Vec::new();
     for (i, c) in CONTROLS.iter().enumerate() {
-        let (name, value, key, used) = match c {
-            Control::AmbientT => (
-                "ambient T",
-                format!("{:.1} °C", cfg.ambient.t_c),
-                "t/T",
-                true,
-            ),
+        let ignored = ignored_by(mode, *c);
+        let (name, value, key) = match c {
+            Control::AmbientT => ("ambient T", format!("{:.1} °C", cfg.ambient.t_c), "t/T"),
             Control::AmbientRh => (
                 "ambient RH",
                 format!("{:.0} %", cfg.ambient.rh * 100.0),
                 "u/U",
-                true,
             ),
             Control::Fan => {
                 let set = cfg.hvac.fan_kg_s;
-                let v = if (o.fan_kg_s - set).abs() > 5e-4 {
-                    format!("{set:.3} → {:.3} kg/s", o.fan_kg_s)
-                } else {
-                    format!("{set:.3} kg/s")
+                let v = match ignored {
+                    Some("auto") => format!("auto {:.3} kg/s", o.fan_kg_s),
+                    Some(w) => format!("{set:.3} ({w})"),
+                    None if (o.fan_kg_s - set).abs() > 5e-4 => {
+                        format!("{set:.3} → {:.3} kg/s", o.fan_kg_s)
+                    }
+                    None => format!("{set:.3} kg/s"),
                 };
-                ("fan", v, "f/F", true)
+                ("fan", v, "f/F")
             }
             Control::Heat => {
-                let v = if mode == ControlMode::Auto {
-                    format!("{:.1} → blend {:.2}", cfg.hvac.heat, o.blend)
-                } else {
-                    format!("{:.1}", cfg.hvac.heat)
+                let v = match ignored {
+                    Some("auto") => format!("auto, blend {:.2}", o.blend),
+                    Some(w) => format!("{:.1} ({w})", cfg.hvac.heat),
+                    None => format!("{:.1}", cfg.hvac.heat),
                 };
-                ("heat dial", v, "e/E", true)
+                ("heat dial", v, "e/E")
             }
             Control::Ac => {
-                let v = if o.ac != cfg.hvac.ac {
-                    format!("{} → compr. {}", on_off(cfg.hvac.ac), on_off(o.ac))
-                } else {
-                    on_off(cfg.hvac.ac).to_string()
+                let v = match ignored {
+                    Some(w) => format!("{} ({w})", on_off(cfg.hvac.ac)),
+                    None if compressing != cfg.hvac.ac => {
+                        format!("{} → compr. {}", on_off(cfg.hvac.ac), on_off(compressing))
+                    }
+                    None => on_off(cfg.hvac.ac).to_string(),
                 };
-                ("AC", v, "a", true)
+                ("AC", v, "a")
             }
             Control::Recirc => {
                 let set = if cfg.hvac.recirc { 1.0 } else { 0.0 };
-                let v = if (o.recirc_frac - set).abs() > 0.005 {
-                    format!(
+                let v = match ignored {
+                    Some(w) => format!("{} ({w})", on_off(cfg.hvac.recirc)),
+                    None if (o.recirc_frac - set).abs() > 0.005 => format!(
                         "{} → {:.0} %",
                         on_off(cfg.hvac.recirc),
                         o.recirc_frac * 100.0
-                    )
-                } else {
-                    on_off(cfg.hvac.recirc).to_string()
+                    ),
+                    None => on_off(cfg.hvac.recirc).to_string(),
                 };
-                ("recirc", v, "r", true)
+                ("recirc", v, "r")
             }
             Control::Setpoint => {
-                // Auto holds it, ideal targets it; manual does not use it.
-                let manual = mode == ControlMode::Manual;
-                let v = format!(
-                    "{:.1} °C{}",
-                    cfg.control.setpoint_c,
-                    if manual { " (unused)" } else { "" }
-                );
-                ("set-point", v, "+/-", !manual)
+                let v = match ignored {
+                    Some(w) => format!("{:.1} °C ({w})", cfg.control.setpoint_c),
+                    None => format!("{:.1} °C", cfg.control.setpoint_c),
+                };
+                ("set-point", v, "+/-")
             }
         };
         let st = if i == app.selected {
             th.selected()
-        } else if !used {
+        } else if ignored.is_some() {
             th.dim()
         } else {
             Default::default()
@@ -150,8 +150,13 @@ pub fn dashboard(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
             Span::styled(format!("{key:>4}"), th.dim()),
         ]));
     }
+    let compressor = if compressing {
+        format!("compressor {:.1} kW", compressor_w / 1e3)
+    } else {
+        "compressor off".to_string()
+    };
     lines.push(Line::from(Span::styled(
-        format!(" vent {:.1} °C · compressor {}", sig.t_vent_c, on_off(o.ac)),
+        format!(" vent {:.1} °C · {compressor}", sig.t_vent_c),
         th.dim(),
     )));
     let title = Line::from(vec![
