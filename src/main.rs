@@ -371,6 +371,18 @@ fn run(cli: Cli) -> Result<ExitCode, Fail> {
             Ok(status(&stop))
         }
         Some(Cmd::Procedure { name, cfg, json }) => {
+            if let Some(path) = &json {
+                // The report never replaces one of the files the procedure reads.
+                let c = cabin::play::build_config(&cfg.config, &cfg.sets)?;
+                let read = cabin::play::read_files(&c, "", &cycles_dir);
+                let inputs: Vec<(&str, &std::path::Path)> = cfg
+                    .config
+                    .iter()
+                    .map(|p| ("--config", p.as_path()))
+                    .chain(read.iter().map(|(f, p)| (*f, p.as_path())))
+                    .collect();
+                cabin::output::paths::check(&inputs, &[("--json", path.as_path())])?;
+            }
             let r = cabin::procedure::run_procedure(&name, &cfg.config, &cfg.sets)?;
             if let Some(path) = json {
                 let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;

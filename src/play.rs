@@ -132,18 +132,39 @@ pub fn load_cycle(spec: &str, cycles_dir: &Path, repeat: usize) -> Result<Cycle,
     Ok(c.repeated(repeat))
 }
 
-/// The files a run reads, by the flag that names them (for the output checks).
-fn inputs<'a>(opts: &'a PlayOptions, cycle_file: &'a Option<PathBuf>) -> Vec<(&'a str, &'a Path)> {
+/// The files a run reads, by the flag that names them (for the output checks): the config
+/// files, the script, and what [`read_files`] finds in the config and the cycle.
+fn inputs<'a>(
+    opts: &'a PlayOptions,
+    read: &'a [(&'static str, PathBuf)],
+) -> Vec<(&'a str, &'a Path)> {
     let mut v: Vec<(&str, &Path)> = opts
         .configs
         .iter()
         .map(|p| ("--config", p.as_path()))
         .collect();
-    if let Some(p) = cycle_file {
-        v.push(("--cycle", p));
-    }
     if let Some(p) = &opts.script {
         v.push(("--script", p));
+    }
+    v.extend(read.iter().map(|(f, p)| (*f, p.as_path())));
+    v
+}
+
+/// The files a run of `cfg` on the cycle `spec` reads besides its config files and script,
+/// by what names them: each cycle file of the spec (a `+` sequence may name several), the
+/// weather file, and the route's track file. Every command checks its outputs against
+/// these before it writes anything (an output never replaces an input).
+pub fn read_files(cfg: &Config, spec: &str, cycles_dir: &Path) -> Vec<(&'static str, PathBuf)> {
+    let mut v: Vec<(&'static str, PathBuf)> = spec
+        .split('+')
+        .filter_map(|c| cycle_file(c.trim(), cycles_dir))
+        .map(|p| ("--cycle", p))
+        .collect();
+    if !cfg.weather.file.is_empty() {
+        v.push(("--weather", PathBuf::from(&cfg.weather.file)));
+    }
+    if cfg.route.kind == crate::cycle::route::RouteKind::Track && cfg.route.track != "lap" {
+        v.push(("route.track", PathBuf::from(&cfg.route.track)));
     }
     v
 }
@@ -368,7 +389,7 @@ pub fn run_observed(
         RowClock::new(opts.rate_hz, dt)
     };
     // The outputs against the inputs and each other, before any is opened.
-    let cycle_file = cycle_file(&opts.cycle, &opts.cycles_dir);
+    let read = read_files(&cfg, &opts.cycle, &opts.cycles_dir);
     let mut outputs: Vec<(&str, &Path)> = Vec::new();
     if let Some(p) = &opts.out {
         outputs.push(("--out", p));
@@ -379,7 +400,7 @@ pub fn run_observed(
     if let crate::mirror::Mode::Save(p) = &mode {
         outputs.push(("--rerun save", p));
     }
-    crate::output::paths::check(&inputs(opts, &cycle_file), &outputs)?;
+    crate::output::paths::check(&inputs(opts, &read), &outputs)?;
     let mut engine = Engine::new(cfg, cycle)?;
 
     // Opened now, written at the end: a missing directory or a read-only file fails here.

@@ -238,3 +238,193 @@ fn weather_at_its_edges_is_refused_with_the_reason() {
         assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
     }
 }
+
+/// Item 6: no command writes over one of its inputs — the cycle, the weather, the route's
+/// track, a config or a script — whichever output names it; each is refused before anything
+/// is written, and the input keeps its bytes.
+#[test]
+fn no_output_replaces_an_input() {
+    let d = tmp("inputs");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    fs::copy(
+        root.join("cycles/weather/USA_IL_Chicago-OHare.Intl.AP.725300_TMY3.epw"),
+        d.join("w.epw"),
+    )
+    .unwrap();
+    fs::copy(root.join("cycles/lap.toml"), d.join("track.toml")).unwrap();
+    fs::write(d.join("c.csv"), "time_s,speed_mps\n0,0\n10,5\n20,0\n").unwrap();
+    fs::write(d.join("s.toml"), "[[at]]\ntime_s = 5\nhvac.recirc = true\n").unwrap();
+    fs::write(d.join("cfg.toml"), "[weather]\nfile = \"w.epw\"\n").unwrap();
+    fs::create_dir_all(d.join("cmp")).unwrap();
+    fs::write(d.join("cmp/A.csv"), "time_s,speed_mps\n0,0\n10,5\n20,0\n").unwrap();
+    fs::write(d.join("cmp/co2.svg"), "# a config named like a figure\n").unwrap();
+    let before: Vec<(String, Vec<u8>)> = [
+        "w.epw",
+        "track.toml",
+        "c.csv",
+        "s.toml",
+        "cfg.toml",
+        "cmp/A.csv",
+        "cmp/co2.svg",
+    ]
+    .iter()
+    .map(|f| (f.to_string(), fs::read(d.join(f)).unwrap()))
+    .collect();
+    let track = [
+        "--set",
+        "route.kind=track",
+        "--set",
+        "route.track=track.toml",
+    ];
+    let mut cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "play",
+                "--cycle",
+                "c.csv",
+                "--weather",
+                "w.epw",
+                "--out",
+                "w.epw",
+            ],
+            "is the --weather file",
+        ),
+        (
+            vec![
+                "play",
+                "--cycle",
+                "c.csv",
+                "--weather",
+                "w.epw",
+                "--summary",
+                "./w.epw",
+            ],
+            "is the --weather file",
+        ),
+        (
+            vec![
+                "play",
+                "--cycle",
+                "c.csv",
+                "--weather",
+                "w.epw",
+                "--rerun",
+                "save=w.epw",
+            ],
+            "is the --weather file",
+        ),
+        (
+            vec![
+                "play", "--cycle", "c.csv", "--config", "cfg.toml", "--out", "w.epw",
+            ],
+            "is the --weather file",
+        ),
+        (
+            vec![
+                "play",
+                "--cycle",
+                "c.csv",
+                "--config",
+                "cfg.toml",
+                "--summary",
+                "cfg.toml",
+            ],
+            "is the --config file",
+        ),
+        (
+            vec![
+                "play", "--cycle", "c.csv", "--script", "s.toml", "--out", "s.toml",
+            ],
+            "is the --script file",
+        ),
+        (
+            vec!["play", "--cycle", "udds+c.csv", "--out", "c.csv"],
+            "is the --cycle file",
+        ),
+        (
+            vec![
+                "compare",
+                "--cycle",
+                "c.csv",
+                "--a",
+                "",
+                "--b",
+                "",
+                "--config",
+                "cmp/co2.svg",
+                "--out",
+                "cmp",
+            ],
+            "is the --config file",
+        ),
+        (
+            vec![
+                "compare",
+                "--cycle",
+                "cmp/A.csv",
+                "--a",
+                "",
+                "--b",
+                "",
+                "--out",
+                "cmp",
+            ],
+            "is the --cycle file",
+        ),
+        (
+            vec!["sweep", "--cycle", "udds+c.csv", "--out", "c.csv", "-q"],
+            "is the --cycle file",
+        ),
+        (
+            vec![
+                "sweep",
+                "--cycle",
+                "udds",
+                "--weather",
+                "w.epw",
+                "--out",
+                "w.epw",
+                "-q",
+            ],
+            "is the --weather file",
+        ),
+        (
+            vec![
+                "procedure",
+                "sc03",
+                "--config",
+                "cfg.toml",
+                "--json",
+                "w.epw",
+            ],
+            "is the --weather file",
+        ),
+    ];
+    let mut with_track = vec!["play", "--cycle", "c.csv", "--out", "track.toml"];
+    with_track.extend_from_slice(&track);
+    cases.push((with_track, "is the route.track file"));
+    // A file named as the weather in a compare variant, written as that variant's trace.
+    fs::copy(d.join("w.epw"), d.join("cmp/B.csv")).unwrap();
+    cases.push((
+        vec![
+            "compare",
+            "--cycle",
+            "c.csv",
+            "--a",
+            "",
+            "--b",
+            "weather.file=cmp/B.csv",
+            "--out",
+            "cmp",
+        ],
+        "is the --weather file",
+    ));
+    for (args, want) in &cases {
+        let o = cabin(&d, args);
+        fails_with(&o, &[want, "refusing to overwrite an input"]);
+        for (f, bytes) in &before {
+            assert_eq!(&fs::read(d.join(f)).unwrap(), bytes, "{args:?} changed {f}");
+        }
+    }
+    assert!(!d.join("cmp/summary.json").exists() && !d.join("summary.json").exists());
+}

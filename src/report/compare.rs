@@ -389,8 +389,11 @@ pub fn run_until(opts: &CompareOptions, stop: &AtomicBool) -> Result<CompareResu
     }
     // Each variant that mirrors to Rerun gets a recording of its own.
     let mut reruns = Vec::new();
+    // What the variants read (each its own weather or track, perhaps), for the output check.
+    let mut read = Vec::new();
     for v in &opts.variants {
         let cfg = play::build_config(&opts.configs, &collect_sets(opts, v))?;
+        read.extend(play::read_files(&cfg, &opts.cycle, &opts.cycles_dir));
         let n = opts.variants.len();
         reruns.push(
             super::sweep::mode_per_run(&cfg.rerun.mode, &v.name, n)
@@ -418,22 +421,27 @@ pub fn run_until(opts: &CompareOptions, stop: &AtomicBool) -> Result<CompareResu
     let probe_times = &probe_times;
     if let Some(dir) = &opts.out {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        let cycle_file = play::cycle_file(&opts.cycle, &opts.cycles_dir);
         let mut inputs: Vec<(&str, &Path)> = opts
             .configs
             .iter()
             .map(|p| ("--config", p.as_path()))
             .collect();
-        if let Some(p) = &cycle_file {
-            inputs.push(("--cycle", p));
-        }
+        inputs.extend(read.iter().map(|(f, p)| (*f, p.as_path())));
         let files: Vec<PathBuf> = opts
             .variants
             .iter()
             .map(|v| dir.join(format!("{}.csv", v.name)))
             .chain([dir.join("summary.json"), dir.join("report.html")])
+            .chain(figure_files(&opts.variants).iter().map(|f| dir.join(f)))
             .collect();
-        let outputs: Vec<(&str, &Path)> = files.iter().map(|p| ("--out", p.as_path())).collect();
+        let mut outputs: Vec<(&str, &Path)> =
+            files.iter().map(|p| ("--out", p.as_path())).collect();
+        let saves: Vec<PathBuf> = reruns
+            .iter()
+            .flatten()
+            .filter_map(|m| m.strip_prefix("save=").map(PathBuf::from))
+            .collect();
+        outputs.extend(saves.iter().map(|p| ("--rerun save", p.as_path())));
         crate::output::paths::check(&inputs, &outputs)?;
     }
     let results: Vec<Result<(VariantResult, bool), String>> = std::thread::scope(|scope| {
@@ -693,6 +701,21 @@ fn sets_text(v: &Variant) -> String {
     } else {
         v.sets.join(", ")
     }
+}
+
+/// Every figure file [`write_outputs`] may write (as [`figures`] names them, each SVG with
+/// its PNG), for the check of the outputs against the inputs before the runs.
+fn figure_files(variants: &[Variant]) -> Vec<String> {
+    let mut stems: Vec<String> = ["temperatures", "humidity", "co2", "h_out"]
+        .iter()
+        .flat_map(|s| [s.to_string(), format!("{s}_diff")])
+        .chain(["speed".to_string(), "psychrometric".to_string()])
+        .collect();
+    stems.extend(variants.iter().map(|v| format!("loads_{}", v.name)));
+    stems
+        .iter()
+        .flat_map(|s| [format!("{s}.svg"), format!("{s}.png")])
+        .collect()
 }
 
 fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Result<(), String> {

@@ -195,7 +195,11 @@ pub fn grid_id(o: &SweepOptions) -> Result<String, String> {
     h.field(env!("CARGO_PKG_VERSION").as_bytes());
     for c in &o.cycles {
         h.field(c.as_bytes());
-        if let Some(p) = play::cycle_file(c, &o.cycles_dir) {
+        // Each file of a `+` sequence (the spec itself is no file).
+        for p in c
+            .split('+')
+            .filter_map(|part| play::cycle_file(part.trim(), &o.cycles_dir))
+        {
             h.field(&std::fs::read(&p).map_err(|e| format!("--cycle {}: {e}", p.display()))?);
         }
     }
@@ -594,12 +598,15 @@ pub fn run_until(o: &SweepOptions, stop: &AtomicBool) -> Result<SweepResult, Str
         .iter()
         .map(|p| ("--config", p.as_path()))
         .collect();
-    let cycle_files: Vec<PathBuf> = o
+    // The cycles' files (each part of a `+` sequence) and the base config's track.
+    let base = play::build_config(&o.configs, &o.sets)?;
+    let read: Vec<(&str, PathBuf)> = o
         .cycles
         .iter()
-        .filter_map(|c| play::cycle_file(c, &o.cycles_dir))
+        .flat_map(|c| play::read_files(&base, c, &o.cycles_dir))
+        .filter(|(f, _)| *f != "--weather")
         .collect();
-    inputs.extend(cycle_files.iter().map(|p| ("--cycle", p.as_path())));
+    inputs.extend(read.iter().map(|(f, p)| (*f, p.as_path())));
     let weather_files = weather_files(o);
     inputs.extend(weather_files.iter().map(|p| ("--weather", p.as_path())));
     for c in &o.cycles {

@@ -55,15 +55,13 @@ pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
     };
     crate::output::csv::RowClock::checked("--rate", rate_hz, cfg.sim.dt_s)?;
     // The outputs against the inputs and each other, before any is opened.
-    let cycle_file = crate::play::cycle_file(&opts.cycle, &opts.cycles_dir);
+    let read = crate::play::read_files(&cfg, &opts.cycle, &opts.cycles_dir);
     let mut inputs: Vec<(&str, &Path)> = opts
         .configs
         .iter()
         .map(|p| ("--config", p.as_path()))
         .collect();
-    if let Some(p) = &cycle_file {
-        inputs.push(("--cycle", p));
-    }
+    inputs.extend(read.iter().map(|(f, p)| (*f, p.as_path())));
     let mut outputs: Vec<(&str, &Path)> = Vec::new();
     if let Some(p) = &opts.out {
         outputs.push(("--out", p));
