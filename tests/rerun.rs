@@ -447,7 +447,7 @@ fn the_workbench_logs_its_keys_and_restarts_into_a_new_file() {
     .unwrap();
     let keys = Keymap::new(&BTreeMap::new()).unwrap();
     let mut t = Terminal::new(TestBackend::new(100, 30)).unwrap();
-    t.draw(|f| cabin::tui::ui::draw(f, &a, &keys, &Theme { color: false }))
+    t.draw(|f| cabin::tui::ui::draw(f, &a, &keys, &Theme::PLAIN))
         .unwrap();
     let top: String = (0..100)
         .map(|x| t.backend().buffer()[(x, 0)].symbol().to_string())

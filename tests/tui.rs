@@ -26,8 +26,7 @@ fn app() -> App {
 fn render(app: &App, w: u16, h: u16) -> String {
     let keys = Keymap::new(&BTreeMap::new()).unwrap();
     let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-    t.draw(|f| ui::draw(f, app, &keys, &Theme { color: false }))
-        .unwrap();
+    t.draw(|f| ui::draw(f, app, &keys, &Theme::PLAIN)).unwrap();
     let buf = t.backend().buffer().clone();
     let mut out = String::new();
     for y in 0..h {
@@ -482,4 +481,29 @@ fn the_dashboard_shows_the_model_s_states() {
     assert!(s.contains("heat dial  0.0 (unused)"), "{s}");
     assert!(s.contains("AC         on (unused)"), "{s}");
     assert!(!s.contains("set-point  22.0 °C (unused)"), "{s}");
+}
+
+/// At 80 columns the header never cuts `● REC` (issue 24: the long cycle and convection
+/// names pushed it off the line): the rest gives way, the convection name shortened.
+#[test]
+fn the_header_keeps_the_recording_mark_at_80_columns() {
+    let cfg =
+        cabin::play::build_config(&[], &["convection.model=flat_plate_thesis".into()]).unwrap();
+    let c = cycle::load("artemis_motorway150", Path::new("cycles")).unwrap();
+    let mut a = App::new(cfg, c, Path::new("cycles")).unwrap();
+    a.record_to(Path::new("x.toml"));
+    a.measured_factor = 1.0;
+    a.handle(Action::Slower);
+    let top = render(&a, 80, 24).lines().next().unwrap().to_string();
+    assert!(top.trim_end().ends_with("● REC"), "{top}");
+    assert!(
+        top.contains("artemis_motorway150") && top.contains("h:flat"),
+        "{top}"
+    );
+    // With room, all of it.
+    let wide = render(&a, 120, 30).lines().next().unwrap().to_string();
+    assert!(
+        wide.contains("h:flat_plate_thesis") && wide.trim_end().ends_with("● REC"),
+        "{wide}"
+    );
 }

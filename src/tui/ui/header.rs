@@ -24,29 +24,63 @@ pub fn header(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     } else {
         String::new()
     };
-    let mut spans = vec![
-        Span::styled(" cabin ", th.title()),
-        Span::raw(format!("{} ", app.cycle_name)),
-        Span::raw(format!("{:.1}/{:.0} s ", e.time_s(), e.end_s())),
-        Span::raw(format!("{}{measured} ", app.pacer.label())),
-        Span::styled(
-            format!("{state} "),
-            if app.pacer.paused {
-                th.alert()
-            } else {
-                th.dim()
-            },
-        ),
-        Span::raw(format!("{} ", cfg.control.mode.name())),
-        Span::raw(format!("h:{} ", cfg.convection.model.name())),
-    ];
+    // What says data is being recorded is never cut: the marks have the right end of the
+    // line to themselves, and the rest gives way before them (the measured factor first,
+    // then the convection model's name, shortened).
+    let mut marks = Vec::new();
     if app.recording {
-        spans.push(Span::styled("● REC ", th.alert()));
+        marks.push(Span::styled(" ● REC", th.alert()));
     }
     if app.mirroring() {
-        spans.push(Span::styled("◆ rerun", th.title()));
+        marks.push(Span::styled(" ◆ rerun", th.title()));
+    }
+    let marks_w: usize = marks.iter().map(|m| m.content.chars().count()).sum();
+    let room = (area.width as usize).saturating_sub(marks_w);
+    let line = |measured: &str, convection: &str| {
+        vec![
+            Span::styled(" cabin ", th.title()),
+            Span::raw(format!("{} ", app.cycle_name)),
+            Span::raw(format!("{:.1}/{:.0} s ", e.time_s(), e.end_s())),
+            Span::raw(format!("{}{measured} ", app.pacer.label())),
+            Span::styled(
+                format!("{state} "),
+                if app.pacer.paused {
+                    th.alert()
+                } else {
+                    th.dim()
+                },
+            ),
+            Span::raw(format!("{} ", cfg.control.mode.name())),
+            Span::raw(format!("h:{convection}")),
+        ]
+    };
+    let width = |spans: &[Span]| {
+        spans
+            .iter()
+            .map(|s| s.content.chars().count())
+            .sum::<usize>()
+    };
+    let name = cfg.convection.model.name();
+    let mut spans = line(&measured, name);
+    if width(&spans) > room {
+        spans = line("", name);
+    }
+    if width(&spans) > room {
+        let over = width(&spans) - room;
+        let keep = name.chars().count().saturating_sub(over + 1).max(1);
+        let short: String = name.chars().take(keep).chain(['…']).collect();
+        spans = line("", &short);
     }
     f.render_widget(Paragraph::new(Line::from(spans)), area);
+    if marks_w > 0 {
+        let w = (marks_w as u16).min(area.width);
+        let at = Rect {
+            x: area.x + area.width - w,
+            width: w,
+            ..area
+        };
+        f.render_widget(Paragraph::new(Line::from(marks)), at);
+    }
 }
 
 /// A speed factor as the header shows it: 0.5×, 1.0×, 12×, 3400×.
