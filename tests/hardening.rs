@@ -428,3 +428,46 @@ fn no_output_replaces_an_input() {
     }
     assert!(!d.join("cmp/summary.json").exists() && !d.join("summary.json").exists());
 }
+
+/// Item 8: a variant's name cannot forge markup in report.html or the figures: every user
+/// string is escaped in content and attributes, and a figure's file name is a URL.
+#[test]
+fn names_cannot_forge_the_report() {
+    let d = tmp("forge");
+    fs::write(d.join("c.csv"), "time_s,speed_mps\n0,0\n10,5\n20,0\n").unwrap();
+    let evil = "x\" onerror=\"alert(1)";
+    let o = cabin(
+        &d,
+        &[
+            "compare",
+            "--cycle",
+            "c.csv",
+            "--a",
+            "",
+            "--b",
+            "",
+            "--variant",
+            &format!("{evil}:hvac.ac=false"),
+            "--out",
+            "out",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = fs::read_to_string(d.join("out/report.html")).unwrap();
+    // No attribute may follow a quote that a name closed, and no tag a name opened.
+    assert!(!html.contains("\" onerror="), "{html}");
+    assert!(html.contains("x&quot; onerror=&quot;alert(1)"), "{html}");
+    // The figure is named by its URL, percent-encoded (RFC 3986): `"` %22, space %20, `=` %3D.
+    assert!(
+        html.contains("src=\"loads_x%22%20onerror%3D%22alert%281%29.svg\""),
+        "{html}"
+    );
+    assert!(d.join(format!("out/loads_{evil}.svg")).is_file());
+    for f in fs::read_dir(d.join("out")).unwrap() {
+        let p = f.unwrap().path();
+        if p.extension().is_some_and(|e| e == "svg") {
+            let svg = fs::read_to_string(&p).unwrap();
+            assert!(!svg.contains("\" onerror="), "{}", p.display());
+        }
+    }
+}

@@ -1179,11 +1179,28 @@ pub fn verdict(res: &CompareResult) -> Vec<String> {
     out
 }
 
+/// Text for HTML, in content and in (double-quoted) attributes alike: a variant's name or a cycle's
+/// (`x" onerror="alert(1)`) cannot end an attribute or open a tag.
 fn html(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+/// A file name as a relative URL: percent-encoded but for the characters a path segment
+/// takes as they are (RFC 3986 unreserved), so `#`, `?`, `%` or a space in a variant's name
+/// still name its figure.
+fn url_path(name: &str) -> String {
+    let mut out = String::new();
+    for b in name.bytes() {
+        if b.is_ascii_alphanumeric() || matches!(b, b'-' | b'.' | b'_' | b'~') {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
 }
 
 fn report_html(cycle: &str, res: &CompareResult, figures: &[(String, String, String)]) -> String {
@@ -1280,8 +1297,9 @@ fn report_html(cycle: &str, res: &CompareResult, figures: &[(String, String, Str
     for (file, caption, _) in figures {
         let _ = writeln!(
             o,
-            "<h2>{}</h2>\n<img src=\"{file}\" alt=\"{}\">",
+            "<h2>{}</h2>\n<img src=\"{}\" alt=\"{}\">",
             html(caption),
+            html(&url_path(file)),
             html(caption)
         );
     }

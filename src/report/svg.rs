@@ -34,10 +34,12 @@ fn tick_step(span: f64, n: f64) -> f64 {
     }
 }
 
+/// Text for SVG, in content and in (double-quoted) attributes alike.
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// One stacked band: colour, name, lower and upper edge.
