@@ -73,9 +73,71 @@ pub fn create(flag: &str, p: &Path) -> Result<std::fs::File, String> {
     std::fs::File::create(p).map_err(|e| format!("{flag} {}: {e}", p.display()))
 }
 
+/// Write the file `p` whole or not at all: into a temporary file beside it, renamed over
+/// `p` once `write` has succeeded and the data are on disk, so a kill, a full disk or a
+/// failed write leaves the previous `p` as it was (and no temporary file). A device or a
+/// pipe (`/dev/stdout`) cannot be renamed onto and is written directly.
+pub fn write_whole(
+    flag: &str,
+    p: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), String> {
+    use std::io::Write;
+    let shown = p.display();
+    if special(p) {
+        let mut w = std::io::BufWriter::new(create(flag, p)?);
+        return write(&mut w)
+            .and_then(|_| w.flush())
+            .map_err(|e| format!("{flag} {shown}: {e}"));
+    }
+    let name = p
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = p.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        write(&mut w)?;
+        let f = w.into_inner().map_err(|e| e.into_error())?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, p)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{flag} {shown}: {e} (nothing written: the file is as it was)")
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_failed_write_leaves_the_file_as_it_was() {
+        let d = std::env::temp_dir().join(format!("cabin-whole-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let p = d.join("merged.csv");
+        std::fs::write(&p, "old\n").unwrap();
+        let e = write_whole("--out", &p, |w| {
+            use std::io::Write;
+            w.write_all(&vec![b'x'; 1 << 20])?;
+            Err(std::io::Error::other("disk full"))
+        })
+        .unwrap_err();
+        assert!(e.contains("disk full") && e.contains("as it was"), "{e}");
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "old\n");
+        let left: Vec<_> = std::fs::read_dir(&d).unwrap().collect();
+        assert_eq!(left.len(), 1, "a temporary file was left");
+        write_whole("--out", &p, |w| {
+            use std::io::Write;
+            w.write_all(b"new\n")
+        })
+        .unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "new\n");
+        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+        let _ = std::fs::remove_dir_all(&d);
+    }
 
     #[test]
     fn outputs_must_differ_from_inputs_and_each_other() {

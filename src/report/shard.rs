@@ -342,13 +342,14 @@ pub fn merge(files: &[PathBuf], out: &Path) -> Result<Merged, String> {
             if shards.len() > 1 { "them" } else { "it" },
         ));
     }
-    let mut w = std::io::BufWriter::new(crate::output::paths::create("--out", out)?);
-    let err = |e: std::io::Error| format!("--out {}: {e}", out.display());
-    writeln!(w, "{h}").map_err(err)?;
-    for (l, _, _) in rows.values() {
-        writeln!(w, "{l}").map_err(err)?;
-    }
-    w.flush().map_err(err)?;
+    // Whole or not at all: a merge killed or failing mid-write keeps the previous file.
+    crate::output::paths::write_whole("--out", out, |w| {
+        writeln!(w, "{h}")?;
+        for (l, _, _) in rows.values() {
+            writeln!(w, "{l}")?;
+        }
+        Ok(())
+    })?;
     Ok(Merged {
         rows: rows.len(),
         files: files.len(),
