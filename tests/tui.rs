@@ -507,3 +507,32 @@ fn the_header_keeps_the_recording_mark_at_80_columns() {
         "{wide}"
     );
 }
+
+/// A key that closes the help popup does only that (issue 24: `?` then `a` turned the AC
+/// off).
+#[test]
+fn closing_help_does_only_that() {
+    let mut a = app();
+    a.handle(Action::Help);
+    assert!(a.help);
+    a.handle(Action::ToggleAc);
+    assert!(!a.help);
+    assert!(a.engine.params().hvac.ac, "the key also toggled the AC");
+    a.handle(Action::ToggleAc);
+    assert!(!a.engine.params().hvac.ac);
+}
+
+/// At 120×40 the charts all show and the dashboard has no empty rows: the psychrometric
+/// chart takes the column's rest; at 160×48 `p` never shows it twice.
+#[test]
+fn every_size_uses_its_rows() {
+    let mut a = session();
+    let s = render(&a, 120, 40);
+    for want in ["°C ⠤cabin", "RH %", "CO₂ ppm", "psychrometric"] {
+        assert!(s.contains(want), "`{want}` not shown at 120×40:\n{s}");
+    }
+    a.handle(Action::Psychro);
+    let s = render(&a, 160, 48);
+    assert_eq!(s.matches("psychrometric").count(), 1, "{s}");
+    assert!(s.contains("°C ⠤cabin") && s.contains("CO₂ ppm"), "{s}");
+}

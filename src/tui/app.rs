@@ -544,12 +544,11 @@ impl App {
                 _ => {}
             }
         }
-        // Any key closes the help popup (q and Esc too: a second one quits).
+        // Any key closes the help popup and does only that (q and Esc too: a second one
+        // quits; Ctrl-C always quits, before any action).
         if self.help {
             self.help = false;
-            if matches!(a, Action::Help | Action::Quit) {
-                return;
-            }
+            return;
         }
         let cfg = self.engine.params();
         match a {

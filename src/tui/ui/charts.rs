@@ -271,6 +271,51 @@ pub fn co2(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
 
 /// The psychrometric chart: saturation and RH lines, and the ambient, evaporator-outlet,
 /// vent and cabin states.
+/// The psychrometric chart's axes from the states it shows (°C, g/kg): 5 K past the coldest
+/// and warmest, on 5 °C steps and at least 30 K wide; humidity from 0 to a quarter above the
+/// dampest, on 5 g/kg steps. The RH curves then cross the chart instead of running along its
+/// top edge.
+pub fn psychro_axes(states: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64) {
+    let (mut t0, mut t1, mut w1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for (t, w) in states.filter(|(t, w)| t.is_finite() && w.is_finite()) {
+        t0 = t0.min(t);
+        t1 = t1.max(t);
+        w1 = w1.max(w);
+    }
+    if !t0.is_finite() {
+        return (-10.0, 50.0, 30.0);
+    }
+    let t_lo = ((t0 - 5.0) / 5.0).floor() * 5.0;
+    let t_hi = (((t1 + 5.0) / 5.0).ceil() * 5.0).max(t_lo + 30.0);
+    let w_hi = ((w1 * 1.25 / 5.0).ceil() * 5.0).max(5.0);
+    (t_lo, t_hi, w_hi)
+}
+
+/// An RH curve `w(t)` (g/kg) across [t_lo, t_hi], ending where it leaves the chart's top
+/// (at the crossing, found by bisection) instead of running along it.
+pub fn rh_curve(w: impl Fn(f64) -> f64, t_lo: f64, t_hi: f64, w_hi: f64) -> Vec<(f64, f64)> {
+    let n = 60;
+    let mut pts = Vec::new();
+    for i in 0..=n {
+        let t = t_lo + i as f64 * (t_hi - t_lo) / n as f64;
+        let y = w(t);
+        if y <= w_hi {
+            pts.push((t, y));
+            continue;
+        }
+        if let Some(&(ta, _)) = pts.last() {
+            let (mut a, mut b) = (ta, t);
+            for _ in 0..40 {
+                let m = 0.5 * (a + b);
+                if w(m) <= w_hi { a = m } else { b = m }
+            }
+            pts.push((a, w(a)));
+        }
+        break;
+    }
+    pts
+}
+
 pub fn psychro_chart(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let p = app.engine.model().p_pa();
     let sig = app.signals();
@@ -282,17 +327,12 @@ pub fn psychro_chart(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
         ("V", o.vent.t_c, o.vent.w, th.vent()),
         ("C", sig.t_cabin_c, sig.w_cabin_kg_kg, th.cabin()),
     ];
-    let (t_lo, t_hi, w_hi) = (-10.0, 50.0, 30.0);
+    let (t_lo, t_hi, w_hi) = psychro_axes(states.iter().map(|s| (s.1, s.2 * 1e3)));
     let curves: Vec<(f64, Vec<(f64, f64)>)> = [1.0, 0.8, 0.6, 0.4, 0.2]
         .iter()
         .map(|&rh| {
-            let pts = (0..=60)
-                .map(|i| {
-                    let t = t_lo + i as f64 * (t_hi - t_lo) / 60.0;
-                    (t, (psychro::w_from_rh(t, rh, p) * 1e3).min(w_hi))
-                })
-                .collect();
-            (rh, pts)
+            let w = |t: f64| psychro::w_from_rh(t, rh, p) * 1e3;
+            (rh, rh_curve(w, t_lo, t_hi, w_hi))
         })
         .collect();
     let titled = |head: &'static str, axes: &'static str, short: bool| {
@@ -348,4 +388,32 @@ pub fn psychro_chart(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
             ctx.print(t_hi - 8.0, 0.0, format!("{t_hi:.0} °C"));
         });
     f.render_widget(canvas, area);
+}
+
+#[cfg(test)]
+mod psychro_tests {
+    use super::*;
+
+    /// The axes hold every state with room; the curves stay inside and end at the top edge
+    /// rather than run along it (issue 24: they ran flat along the top).
+    #[test]
+    fn psychro_axes_follow_the_states() {
+        let states = [(30.0, 13.3), (8.0, 6.5), (12.0, 7.0), (25.0, 10.0)];
+        let (t_lo, t_hi, w_hi) = psychro_axes(states.iter().copied());
+        assert_eq!((t_lo, t_hi, w_hi), (0.0, 35.0, 20.0));
+        for (t, w) in states {
+            assert!(t > t_lo && t < t_hi && w < w_hi);
+        }
+        let p = 101_325.0;
+        let sat = rh_curve(|t| psychro::w_from_rh(t, 1.0, p) * 1e3, t_lo, t_hi, w_hi);
+        assert!(sat.iter().all(|q| q.1 <= w_hi + 1e-9));
+        let at_top = sat.iter().filter(|q| q.1 > w_hi - 0.05).count();
+        assert_eq!(at_top, 1, "{sat:?}");
+        // It ends where saturation is 20 g/kg: about 25 °C at sea level.
+        let end = sat.last().unwrap().0;
+        assert!((end - 25.0).abs() < 0.5, "{end}");
+        // A winter morning: below zero on the axis.
+        let (lo, hi, wh) = psychro_axes([(-15.0, 0.8), (-15.0, 0.8), (2.0, 1.0)].into_iter());
+        assert_eq!((lo, hi, wh), (-20.0, 10.0, 5.0));
+    }
 }

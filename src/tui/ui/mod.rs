@@ -73,9 +73,33 @@ pub fn draw(f: &mut Frame, app: &App, keys: &Keymap, th: &Theme) {
     .areas(left);
     charts::speed(f, speed, app, th);
     panels::energy(f, energy, app, th);
-    if app.psychro {
+    // The right column: the loads, the dashboard at its own height, and below them the
+    // psychrometric chart when 8 rows are left for it (120×40 and larger), so no row of the
+    // dashboard stands empty.
+    let (loads_h, dash_h, psy_min) = (12, 10, 8);
+    let psy_right = right.height >= loads_h + dash_h + psy_min;
+    if psy_right {
+        let [loads, dash, psy] = Layout::vertical([
+            Constraint::Length(loads_h),
+            Constraint::Length(dash_h),
+            Constraint::Min(psy_min),
+        ])
+        .areas(right);
+        panels::loads(f, loads, app, th);
+        panels::dashboard(f, dash, app, th);
+        charts::psychro_chart(f, psy, app, th);
+    } else {
+        let [loads, dash] =
+            Layout::vertical([Constraint::Length(loads_h), Constraint::Min(dash_h)]).areas(right);
+        panels::loads(f, loads, app, th);
+        panels::dashboard(f, dash, app, th);
+    }
+    // The left charts: all three when they have 7 rows each, else the one `v` picks, or the
+    // psychrometric chart (`p`) when the right column has no room for it (it is never shown
+    // twice).
+    if app.psychro && !psy_right {
         charts::psychro_chart(f, charts, app, th);
-    } else if big {
+    } else if charts.height >= 21 {
         let [a, b, c] = Layout::vertical([
             Constraint::Percentage(44),
             Constraint::Percentage(28),
@@ -91,23 +115,6 @@ pub fn draw(f: &mut Frame, app: &App, keys: &Keymap, th: &Theme) {
             1 => charts::humidity(f, charts, app, th),
             _ => charts::co2(f, charts, app, th),
         }
-    }
-    if big {
-        // Room for the psychrometric chart beside everything else.
-        let [loads, dash, psy] = Layout::vertical([
-            Constraint::Length(12),
-            Constraint::Length(10),
-            Constraint::Min(8),
-        ])
-        .areas(right);
-        panels::loads(f, loads, app, th);
-        panels::dashboard(f, dash, app, th);
-        charts::psychro_chart(f, psy, app, th);
-    } else {
-        let [loads, dash] =
-            Layout::vertical([Constraint::Length(12), Constraint::Min(10)]).areas(right);
-        panels::loads(f, loads, app, th);
-        panels::dashboard(f, dash, app, th);
     }
 
     if app.help {
