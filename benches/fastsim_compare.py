@@ -3,7 +3,7 @@
 
 FASTSim: its conventional vehicle with the lumped cabin and HVAC model
 (2026_Chrysler_Pacifica_Select_thrml.yaml), dt 1 s (the cycle's own step), no history.
-cabin: `cabin play --cycle udds --repeat 100` at dt 1 s and at its default dt 0.1 s.
+cabin: `cabin play --cycle udds --repeat 100` at its default engine step of 1 s and capped at 0.1 s.
 Prints simulated seconds per wall second for each and the ratios, and how far cabin's answer
 at dt 1 s (FASTSim's step) is from its answer at dt 0.1 s: the same job at the same step is
 the side-by-side comparison; dt 0.1 s does ten times the steps for that difference.

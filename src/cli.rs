@@ -597,7 +597,7 @@ mod tests {
             get("cabin.t_init_c").allowed,
             Allowed::Range { .. }
         ));
-        assert!(get("sim.dt_s").note.contains("fixed step"));
+        assert!(get("sim.dt_s").note.contains("engine step"));
     }
 }
 

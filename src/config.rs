@@ -45,17 +45,23 @@ pub const OPTIONAL_KEYS: [&str; 4] = [
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimParams {
-    /// Fixed integration step, s (0.01..1).
+    /// The engine's step, s: no solver step is longer, and the trace, scripts and the
+    /// workbench see the run on its grid (0.001..1).
     pub dt_s: f64,
-    /// How a step combines flux evaluations (both conserve energy, water and CO₂ exactly).
+    /// Local error per solver step, in units of 1 K (1 kJ/kg, 1 g/kg …: docs/model.md,
+    /// "Solver"); smaller is more accurate and slower.
+    pub tol: f64,
+    /// `ros2` (stiff-stable, error-controlled) or `rk4` (explicit at the fixed `dt_s`: the
+    /// test oracle). Both conserve energy, water and CO₂ to round-off.
     pub integrator: Integrator,
 }
 
 impl Default for SimParams {
     fn default() -> Self {
         Self {
-            dt_s: 0.1,
-            integrator: Integrator::Ab2,
+            dt_s: 1.0,
+            tol: crate::physics::model::DEFAULT_TOL,
+            integrator: Integrator::Ros2,
         }
     }
 }
@@ -208,6 +214,7 @@ impl Default for Config {
 impl Config {
     pub fn validate(&self) -> Result<(), String> {
         check_range("sim.dt_s", self.sim.dt_s, 0.001, 1.0)?;
+        check_range("sim.tol", self.sim.tol, 1e-7, 0.1)?;
         self.model_params().validate()?;
         self.rerun.validate()?;
         self.route.validate()?;
@@ -217,7 +224,10 @@ impl Config {
     /// What the model takes of the config: its parameters, without the application's.
     pub fn model_params(&self) -> ModelParams {
         ModelParams {
-            integrator: self.sim.integrator,
+            solver: crate::physics::model::SolverParams {
+                integrator: self.sim.integrator,
+                tol: self.sim.tol,
+            },
             ambient: self.ambient.clone(),
             cabin: self.cabin.clone(),
             surfaces: self.surfaces.clone(),

@@ -1,5 +1,6 @@
-//! The engine: one owner of the model state, the cycle and the route, with the fixed-step
-//! `advance`. Every consumer (play, the TUI, the Rerun sink, reports) goes through it.
+//! The engine: one owner of the model state, the cycle and the route, with `advance` on the
+//! grid of `sim.dt_s` (the solver's steps inside). Every consumer (play, the TUI, the Rerun
+//! sink, reports) goes through it.
 
 use crate::cycle::route::{Pose, Route, RouteParams};
 use crate::cycle::{Cycle, CycleSample, Segment};
@@ -232,6 +233,11 @@ pub struct Engine {
     initial_energy_j: f64,
     /// The weather file along the run, when there is one.
     outside: Option<Outside>,
+    /// Why the run stopped before its end (the solver's one-line error), if it did.
+    error: Option<String>,
+    /// The signals of the last step's start, kept when the run ends (`signals()` then shows
+    /// the end): a trace row due at that start shows them.
+    last_step: Option<Box<Signals>>,
     /// Step with the AVX2 build of `advance` (the CPU has it).
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide: bool,
@@ -369,6 +375,8 @@ impl Engine {
             },
             watch,
             outside,
+            error: None,
+            last_step: None,
             wide: wide_simd(),
         };
         e.peek();
@@ -426,8 +434,20 @@ impl Engine {
         self.end_s
     }
 
+    /// Whether the run is over: at its end, or stopped by an error ([`error`](Self::error)).
     pub fn finished(&self) -> bool {
-        self.steps >= self.n_steps
+        self.steps >= self.n_steps || self.error.is_some()
+    }
+
+    /// Why the run stopped early, if it did: the solver's one-line error (the state left
+    /// physical bounds or stopped being finite), naming the simulated time and the node.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The solver's work so far.
+    pub fn solver_stats(&self) -> crate::physics::model::SolverStats {
+        self.model.solver_stats()
     }
 
     /// Kinematics at `t_s`, sampled forward from the last hints.
@@ -489,7 +509,7 @@ impl Engine {
     pub fn peek(&mut self) {
         let t = self.time_s();
         let k = self.kinematics(t);
-        self.model.peek(self.dt_s, &k);
+        self.model.peek(&k);
     }
 
     /// One fixed step (shortened to land exactly on the cycle's end). No-op when finished.
@@ -521,25 +541,65 @@ impl Engine {
     fn advance_by_any(&mut self, n: u64) {
         let n = n.min(self.n_steps.saturating_sub(self.steps));
         for _ in 0..n {
+            if self.error.is_some() {
+                return;
+            }
             self.advance_one();
         }
     }
 
-    /// One step, inlined into each instruction-set variant of `advance_by`.
+    /// One step, inlined into each instruction-set variant of `advance_by`: the model is
+    /// advanced piece by piece between the cycle's samples inside it (the speed is linear
+    /// on each), so no solver step straddles a kink of the trace.
     #[inline(always)]
     fn advance_one(&mut self) {
         let t = self.steps as f64 * self.dt_s;
-        let dt = fmin(self.dt_s, self.end_s - t);
         let k0 = self.kinematics(t);
         if let Some(o) = &mut self.outside {
             o.refresh(&mut self.model, t);
         }
         let t1 = fmin((self.steps + 1) as f64 * self.dt_s, self.end_s);
+        let (mut a, mut ka, mut first) = (t, k0, true);
+        loop {
+            let mut seg_end = self.cycle.segment_end_s(a, self.segment.index());
+            if seg_end <= a + 1e-9 {
+                // On a sample within rounding (a lap's offset added to its times): the
+                // piece starts in the next segment.
+                let nudged = a + 1e-6;
+                ka = self.sample_at(nudged);
+                ka.t_s = a;
+                seg_end = self.cycle.segment_end_s(nudged, self.segment.index());
+            }
+            let b = if seg_end > a + 1e-9 && seg_end < t1 - 1e-9 {
+                seg_end
+            } else {
+                t1
+            };
+            // The piece's end as its own segment reaches it (the left limit at a sample).
+            let mut kb = ka;
+            kb.t_s = b;
+            kb.speed_mps = fmax(ka.speed_mps + ka.accel_mps2 * (b - a), 0.0);
+            let r = if first {
+                self.model.step(b - a, &ka, &kb)
+            } else {
+                self.model.step_more(b - a, &ka, &kb)
+            };
+            if let Err(e) = r {
+                self.error = Some(e);
+                return;
+            }
+            first = false;
+            if b >= t1 {
+                break;
+            }
+            a = b;
+            ka = self.sample_at(a);
+        }
         self.next_k = self.sample_at(t1);
         self.next_hint = (self.segment.index(), self.track_hint);
         self.next_t_s = t1;
-        self.model.step(dt, &k0, &self.next_k);
         self.steps += 1;
+        let dt = t1 - t;
         let setpoint = self.model.params().control.setpoint_c;
         let t_cabin_c = self.model.out_t_cabin_c();
         accumulate(&mut self.totals, &self.model, t_cabin_c, dt, t, setpoint);
@@ -547,6 +607,7 @@ impl Engine {
         let (film, t_glass, w) = self.model.out_glass_state();
         self.watch.look_glass(t, film, t_glass, w);
         if self.finished() {
+            self.last_step = Some(Box::new(self.signals()));
             self.peek();
         }
     }
@@ -593,6 +654,15 @@ impl Engine {
     pub fn apply(&mut self, s: &Setting) -> Result<(), String> {
         // What is shown stays what the last step computed, under its settings.
         self.model.change_params(|p| s.apply(p))
+    }
+
+    /// The signals of the last step's start, also once the run has ended (when
+    /// [`signals`](Self::signals) shows the end): what a trace row at that start writes.
+    pub fn step_signals(&self) -> Signals {
+        match &self.last_step {
+            Some(s) => **s,
+            None => self.signals(),
+        }
     }
 
     /// The signals of the instant the last step started from (or the current one before the
@@ -658,6 +728,11 @@ impl Engine {
             distance_m: dist,
             steps: self.steps,
             dt_s: self.dt_s,
+            solver_steps: self.model.solver_stats().steps,
+            solver_rejected: self.model.solver_stats().rejected,
+            solver_jacobians: self.model.solver_stats().jacobians,
+            tol: cfg.solver.tol,
+            incomplete: self.error.clone(),
             wall_s,
             t_amb_c: match &self.outside {
                 Some(o) => o.mean_t_c(dur),
@@ -730,6 +805,16 @@ pub struct Summary {
     pub distance_m: f64,
     pub steps: u64,
     pub dt_s: f64,
+    /// The solver's work: steps accepted and rejected, Jacobians formed; and its tolerance
+    /// (`sim.tol`).
+    pub solver_steps: u64,
+    pub solver_rejected: u64,
+    pub solver_jacobians: u64,
+    pub tol: f64,
+    /// Why the run stopped before its end (the solver's error), when it did: the summary
+    /// then covers the run up to that instant only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub incomplete: Option<String>,
     pub wall_s: f64,
     /// The ambient, °C; with a weather file, its mean over the run.
     pub t_amb_c: f64,
@@ -844,11 +929,7 @@ mod tests {
             ("lap", &["control.mode=auto", "ambient.t_c=38"]),
             (
                 "us06",
-                &[
-                    "vehicle.powertrain=ev",
-                    "ambient.t_c=-5",
-                    "sim.integrator=heun",
-                ],
+                &["vehicle.powertrain=ev", "ambient.t_c=-5", "sim.tol=0.001"],
             ),
         ];
         for (name, sets) in variants {

@@ -462,6 +462,10 @@ pub fn run_observed(
             until_steps.map_or(n, |u| n.min(u - engine.steps()))
         };
         engine.advance_by(n);
+        if engine.error().is_some() {
+            // The solver stopped the run: what was written stays, the rest is marked below.
+            break;
+        }
         // The start of the last step run (what its signals show).
         let t = (engine.steps() - 1) as f64 * dt;
         if let Some(m) = mirror.as_mut() {
@@ -472,7 +476,7 @@ pub fn run_observed(
         }
         // Signals are assembled only for a consumer that takes them.
         if rows.take(t) && wants_rows {
-            let s = engine.signals();
+            let s = engine.step_signals();
             if let Some(f) = observe.as_mut() {
                 f(&s);
             }
@@ -513,6 +517,12 @@ pub fn run_observed(
                 );
             }
         }
+    }
+    // The solver's stop (a state no car reaches): the outputs say so, the exit is nonzero.
+    if failure.is_none()
+        && let Some(e) = engine.error()
+    {
+        failure = Some(e.to_string());
     }
     if !interrupted && failure.is_none() && engine.finished() {
         // The final instant, so the trace ends at the cycle's end.

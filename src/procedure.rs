@@ -119,6 +119,9 @@ fn run(
     while !e.finished() {
         e.advance();
     }
+    if let Some(err) = e.error() {
+        return Err(format!("{spec}: {err}"));
+    }
     Ok((e.summary(0.0), t_soak))
 }
 

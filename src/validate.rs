@@ -309,13 +309,13 @@ pub fn cases() -> Vec<Case> {
     v
 }
 
-/// The thesis's quasi-steady walls: every wall's heat capacity `m c_p` (all the wall
-/// equations see of either) times this, small enough that the 100 s figures no longer depend
-/// on it (1e-2 gives the same within a few %; the test `quasi_steady_walls_converge`).
-pub const THESIS_WALL_SCALE: f64 = 1e-3;
-/// The step for those walls: the explicit step needs `dt` below ≈ 1/λ of the stiffest wall
-/// (glass: ≈ 0.11 /s at full capacity, so ≈ 125 /s at 1e-3 with h_o); 0.002 s gives λ dt ≈ 0.25.
-pub const THESIS_DT_S: f64 = 0.002;
+/// The thesis's quasi-steady walls: every wall's heat capacity `m c_p` times this — 0, the
+/// steady heat balance itself, which the solver runs as algebraic wall nodes (docs/model.md,
+/// "Solver"); 1e-3 of the capacity gives the same within a few % (the test
+/// `quasi_steady_walls_converge`).
+pub const THESIS_WALL_SCALE: f64 = 0.0;
+/// The step for those walls: the default (the stiff-stable solver needs no shorter one).
+pub const THESIS_DT_S: f64 = 1.0;
 
 /// The thesis's chapter 5 as the thesis modelled it: sun off (no radiation in its model), its
 /// flat-plate equations against h = 20, and walls of `scale` times their heat capacity (the
@@ -513,6 +513,9 @@ fn run_one(run: &Run, times: &[f64], cycles_dir: &Path) -> Result<Outcome, Strin
             break;
         }
         e.advance();
+    }
+    if let Some(err) = e.error() {
+        return Err(err.to_string());
     }
     Ok(Outcome {
         t_mass_end_c: e.model().out().t_mass_c,
@@ -804,11 +807,9 @@ mod tests {
             rows[0].model.clone().unwrap()
         };
         let chosen = dt_at(THESIS_WALL_SCALE, THESIS_DT_S);
-        let coarser = dt_at(10.0 * THESIS_WALL_SCALE, THESIS_DT_S);
+        let coarser = dt_at(1e-3, THESIS_DT_S);
         let finer_step = dt_at(THESIS_WALL_SCALE, 0.5 * THESIS_DT_S);
-        eprintln!(
-            "dT(1e-3) {chosen:.4} K, dT(1e-2) {coarser:.4} K, dT(1e-3, dt/2) {finer_step:.4} K"
-        );
+        eprintln!("dT(0) {chosen:.4} K, dT(1e-3) {coarser:.4} K, dT(0, dt/2) {finer_step:.4} K");
         assert!(chosen.is_finite() && chosen > 0.0, "{chosen}");
         assert!(
             (coarser - chosen).abs() < 0.05 * chosen,

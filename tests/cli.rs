@@ -122,7 +122,7 @@ fn play_writes_trace_and_summary() {
     ] {
         assert!(s.get(k).is_some(), "summary lacks {k}");
     }
-    assert_eq!(s["steps"], 6000);
+    assert_eq!(s["steps"], 600);
     assert_eq!(s["cycle"], "us06");
     // US06 at 35 °C with AC on: a few tenths of a litre per 100 km to about 1 (mid-size sedan).
     let l100 = s["fuel_hvac_l_per_100km"].as_f64().unwrap();
@@ -168,6 +168,8 @@ fn same_inputs_same_bytes() {
                 &format!("{n}.json"),
                 "--rate",
                 "10",
+                "--set",
+                "sim.dt_s=0.1",
                 "-q",
             ],
         );

@@ -20,7 +20,10 @@ fn config(sets: &[&str]) -> Config {
 fn observed(cycle: &str, repeat: usize, sets: &[&str]) -> (Vec<Signals>, cabin::engine::Summary) {
     let opts = PlayOptions {
         cycle: cycle.into(),
-        sets: sets.iter().map(|s| s.to_string()).collect(),
+        sets: std::iter::once("sim.dt_s=0.1")
+            .chain(sets.iter().copied())
+            .map(|s| s.to_string())
+            .collect(),
         rate_hz: 10.0,
         repeat,
         ..Default::default()
@@ -125,7 +128,8 @@ fn co2_events_mark_the_first_step_above_each_level() {
     let t2 = first_above(2000.0).expect("passes 2000 ppm");
     assert_eq!(s.co2_above_1000_ppm_s, Some(t1));
     assert_eq!(s.co2_above_2000_ppm_s, Some(t2));
-    let cfg = config(&sets);
+    // On the same 0.1 s grid as the rows.
+    let cfg = config(&["sim.dt_s=0.1", sets[0], sets[1], sets[2]]);
     let mut e = Engine::new(cfg, cycle::load("udds", Path::new(".")).unwrap()).unwrap();
     while !e.finished() {
         e.advance();

@@ -4,7 +4,6 @@
 //! `CABIN_BLESS=1 cargo test --release golden` and says why.
 
 use crate::common::{cabin, drive_session, replay, session_files, tmp};
-use cabin::config::Config;
 use cabin::tui::app::App;
 use std::path::{Path, PathBuf};
 
@@ -124,16 +123,18 @@ fn golden_lap_scripted() {
 }
 
 #[test]
-fn golden_us06_ideal_heun() {
+fn golden_us06_ideal_rk4() {
     golden_play(
-        "us06_ideal_heun",
+        "us06_ideal_rk4",
         &[
             "--cycle",
             "us06",
             "--set",
             "control.mode=ideal",
             "--set",
-            "sim.integrator=heun",
+            "sim.integrator=rk4",
+            "--set",
+            "sim.dt_s=0.05",
         ],
     );
 }
@@ -185,7 +186,7 @@ fn golden_tui_record_replay() {
     let dir = tmp("golden-tui");
     let (live_csv, script, replay_csv) = session_files(&dir);
     let cyc = cabin::cycle::load("lap", Path::new("cycles")).unwrap();
-    let mut a = App::new(Config::default(), cyc, Path::new("cycles")).unwrap();
+    let mut a = App::new(crate::common::tui_config(), cyc, Path::new("cycles")).unwrap();
     a.stream_csv(&live_csv, 1.0).unwrap();
     a.record_to(&script);
     drive_session(&mut a);

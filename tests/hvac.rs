@@ -82,8 +82,13 @@ fn hot_start_pull_down_by_hand() {
     let c_air = 0.06 * (1006.0 + 1860.0 * w);
     let t_blown = psychro::t_from_h(psychro::enthalpy_j_kg(30.0, w) + 60.8 / 0.06, w);
     let q_air = c_air * (1.0 - (-400.0 / c_air).exp()) * (t_blown - 30.0);
-    let x0 = e.model().state().t_evap_c();
-    let want = 30.0 + 0.1 * (q_air - 6000.0) / 2000.0;
+    // Over a 1 ms step (the solver's first step is that short with the engine's) the coil
+    // moves by that rate times the step, to within its change over the step (≈ 5e-8 K).
+    let fine = config(&["sun.enabled=false", "occupants.count=0", "sim.dt_s=0.001"]);
+    let mut f = Engine::new(fine, parked(600.0)).unwrap();
+    f.advance();
+    let x0 = f.model().state().t_evap_c();
+    let want = 30.0 + 0.001 * (q_air - 6000.0) / 2000.0;
     assert!((x0 - want).abs() < 1e-6, "{x0} vs {want}");
     // Held at the evaporating temperature after the pull-down.
     e.advance_by(599);
@@ -101,9 +106,9 @@ fn hot_start_pull_down_by_hand() {
         parked(900.0),
     )
     .unwrap();
-    e2.advance_by(3000); // 300 s
+    e2.advance_by(300); // 300 s
     let d300 = e2.model().state().t_duct_c() - t_out;
-    e2.advance_by(2000); // 500 s
+    e2.advance_by(200); // 500 s
     let d500 = e2.model().state().t_duct_c() - t_out;
     let ratio = d500 / d300;
     assert!(

@@ -26,6 +26,7 @@ fn run(cfg: Config, c: Cycle) -> Engine {
     while !e.finished() {
         e.advance();
     }
+    assert_eq!(e.error(), None, "the run stopped");
     e
 }
 
@@ -178,10 +179,10 @@ dt_s = 0.5
 #[test]
 fn conservation_on_long_runs() {
     for (pt, integrator) in [
-        ("ice", "heun"),
-        ("ev", "heun"),
-        ("ice", "ab2"),
-        ("ev", "ab2"),
+        ("ice", "ros2"),
+        ("ev", "ros2"),
+        ("ice", "rk4"),
+        ("ev", "rk4"),
     ] {
         let cfg = config(&[
             &format!("vehicle.powertrain={pt}"),
@@ -239,7 +240,7 @@ fn conservation_on_long_runs() {
             t.residual_water_kg
         );
         assert!(
-            t.residual_co2_kg.abs() < 1e-15,
+            t.residual_co2_kg.abs() < 1e-12,
             "{pt}: {}",
             t.residual_co2_kg
         );
@@ -339,7 +340,8 @@ fn loads_sum_to_the_cabin_energy_change() {
     );
 }
 
-/// Halving dt moves the cabin temperature by less than 0.01 K, with either integrator.
+/// Halving the engine's step moves the cabin temperature by less than 0.01 K: ROS2 at its
+/// default 1 s against 0.5 s, and the explicit oracle RK4 at 0.1 s against 0.05 s.
 #[test]
 fn dt_convergence() {
     let trace = |dt: f64, mode: &str, integrator: &str| {
@@ -361,10 +363,10 @@ fn dt_convergence() {
         }
         out
     };
-    for integrator in ["heun", "ab2"] {
+    for (integrator, dt) in [("ros2", 1.0), ("rk4", 0.1)] {
         for mode in ["manual", "auto"] {
-            let a = trace(0.1, mode, integrator);
-            let b = trace(0.05, mode, integrator);
+            let a = trace(dt, mode, integrator);
+            let b = trace(0.5 * dt, mode, integrator);
             let worst = a
                 .iter()
                 .zip(&b)
@@ -533,4 +535,99 @@ fn surfaces_follow_the_heading() {
     let away = q_dir(20.0);
     // Windshield tilt 30°, sun ≈ 60° high: cos θ ≈ 1.0 facing it, ≈ 0.5 facing away.
     assert!(toward > 1.6 * away, "toward {toward} W, away {away} W");
+}
+
+/// Issue 20: inputs that made the explicit step diverge (a 0.1 and a 0.01 kg windshield, a
+/// roof of k 500, 0.1 mm, 0.01 kg, every wall without heat capacity) run to the end of a hot
+/// UDDS with finite, physical answers.
+#[test]
+fn stiff_and_quasi_steady_walls_run() {
+    let zero: Vec<String> = cabin::physics::surface::SURFACE_NAMES
+        .iter()
+        .map(|n| format!("surfaces.{n}.mass_kg=0"))
+        .collect();
+    let cases: Vec<Vec<String>> = vec![
+        vec!["surfaces.windshield.mass_kg=0.1".into()],
+        vec!["surfaces.windshield.mass_kg=0.01".into()],
+        vec![
+            "surfaces.roof.k_w_mk=500".into(),
+            "surfaces.roof.thickness_m=0.0001".into(),
+            "surfaces.roof.mass_kg=0.01".into(),
+        ],
+        zero,
+    ];
+    for sets in cases {
+        let mut all: Vec<&str> = vec!["ambient.t_c=35"];
+        all.extend(sets.iter().map(|s| s.as_str()));
+        let e = run(config(&all), cycle::load("udds", Path::new(".")).unwrap());
+        let s = e.summary(0.0);
+        assert!(
+            s.t_cabin_final_c > 20.0 && s.t_cabin_final_c < 40.0,
+            "{sets:?}: {}",
+            s.t_cabin_final_c
+        );
+        assert!(
+            s.e_compressor_kj.is_finite() && s.residual_energy_rel < 1e-10,
+            "{sets:?}"
+        );
+    }
+}
+
+/// Issue 20: a run whose state stops being finite (the explicit oracle RK4 at 1 s on a 0.1 kg
+/// windshield, far beyond its stability) stops with one line naming the node and the time.
+#[test]
+fn a_divergent_run_stops_and_names_the_node() {
+    let cfg = config(&[
+        "ambient.t_c=35",
+        "sim.integrator=rk4",
+        "surfaces.windshield.mass_kg=0.1",
+    ]);
+    let mut e = Engine::new(cfg, cycle::load("udds", Path::new(".")).unwrap()).unwrap();
+    while !e.finished() {
+        e.advance();
+    }
+    let err = e.error().expect("the run stops");
+    assert!(err.starts_with("solver: windshield"), "{err}");
+    assert!(err.contains("at t = "), "{err}");
+    assert!(e.time_s() < e.end_s());
+}
+
+/// Issue 20: ROS2 at its defaults against an independent method, explicit RK4 at 0.05 s, on
+/// three laps from a 50 °C soak in auto: the cabin air within 0.05 K at every second, the HVAC
+/// energy within 0.5 %.
+#[test]
+fn ros2_at_its_defaults_matches_rk4_fine() {
+    let trace = |sets: &[&str]| {
+        let mut all = vec!["cabin.t_init_c=50", "control.mode=auto"];
+        all.extend_from_slice(sets);
+        let mut e = Engine::new(
+            config(&all),
+            cycle::load("lap", Path::new(".")).unwrap().repeated(3),
+        )
+        .unwrap();
+        // The cabin at every whole second.
+        let mut out = Vec::new();
+        while !e.finished() {
+            e.advance();
+            let t = e.time_s();
+            if (t - t.round()).abs() < 1e-9 {
+                out.push((t.round() as u64, e.model().t_cabin_c()));
+            }
+        }
+        let s = e.summary(0.0);
+        (out, s.e_compressor_kj + s.e_blower_kj + s.e_heater_kj)
+    };
+    let (a, ea) = trace(&[]);
+    let (b, eb) = trace(&["sim.integrator=rk4", "sim.dt_s=0.05"]);
+    let b: std::collections::BTreeMap<u64, f64> = b.into_iter().collect();
+    let a: Vec<f64> = a.iter().map(|(t, x)| x - b[t]).collect();
+    let b = vec![0.0; a.len()];
+    assert!(a.len() > 300);
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.05, "{worst} K");
+    assert!((ea - eb).abs() < 0.005 * eb, "{ea} vs {eb} kJ");
 }

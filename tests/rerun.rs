@@ -132,12 +132,12 @@ fn a_saved_recording_holds_the_scene_and_equals_the_csv() {
             "{t} s"
         );
     }
-    // One sample per step start (dt 0.1 s) and the end (the lap ends at 112.47 s, which the
-    // 1 Hz CSV does not reach; the last, shortened step's start is superseded by the end);
-    // one pose per frame (25 Hz) and the end.
+    // One sample per step start (dt 1 s: 0 … 112 s, the last step's start included) and the
+    // end (the lap ends at 112.47 s, which the 1 Hz CSV does not reach); one pose per frame
+    // (25 Hz) and the end.
     let end = t_cabin.last().unwrap().0;
     assert!(end > 112.0 && end < 113.0, "{end}");
-    assert_eq!(t_cabin.len(), (end / 0.1 - 1e-6).ceil() as usize);
+    assert_eq!(t_cabin.len(), (end / 1.0 - 1e-6).ceil() as usize + 1);
     let poses = rec["/world/vehicle"]
         .iter()
         .filter(|c| !c.is_static())

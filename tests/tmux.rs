@@ -262,7 +262,7 @@ fn a_recorded_session_replays_itself() {
         "session",
         &format!(
             "cd {} && {} tui --cycle udds --climate mild_spring --set hvac.heat=0.3 \
-             --out t.csv --rate 2; echo CABIN-EXITED-$?; sleep 30",
+             --out t.csv --rate 1; echo CABIN-EXITED-$?; sleep 30",
             dir.display(),
             bin()
         ),

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 
 fn app() -> App {
     let c = cycle::load("lap", Path::new("cycles")).unwrap();
-    App::new(Config::default(), c, Path::new("cycles")).unwrap()
+    App::new(crate::common::tui_config(), c, Path::new("cycles")).unwrap()
 }
 
 /// The screen as text, one line per row.
@@ -174,7 +174,7 @@ fn record_then_replay_is_identical() {
 /// The end-of-cycle summary has the numbers `play --summary` gives for the same run.
 #[test]
 fn end_summary_equals_play() {
-    live_summary_equals_play(app(), Vec::new());
+    live_summary_equals_play(app(), vec![crate::common::TUI_DT_SET.to_string()]);
 }
 
 /// At 80×24 nothing a user needs is cut: the panels' titles and rows end inside their boxes.
@@ -372,6 +372,7 @@ fn restart_and_new_cycle_keep_every_trace() {
 fn replay_plain(cycle: &str, out: &Path) {
     let opts = cabin::play::PlayOptions {
         cycle: cycle.into(),
+        sets: vec![crate::common::TUI_DT_SET.to_string()],
         out: Some(out.to_path_buf()),
         cycles_dir: PathBuf::from("cycles"),
         ..Default::default()

@@ -212,6 +212,19 @@ impl Cycle {
         }
     }
 
+    /// The end of the segment `t_s` falls in (the next sample's time, in the run's time),
+    /// s; infinite beyond the last sample. The speed is linear up to it: a solver step
+    /// that lands there never straddles a kink of the trace.
+    pub fn segment_end_s(&self, t_s: f64, hint: usize) -> f64 {
+        let k = self.lap_of(t_s);
+        let off = k as f64 * self.pass_s();
+        let s = self.sample_pass(t_s - off, hint);
+        match self.time_s.get(s.index + 1) {
+            Some(&t) if t_s - off < self.pass_s() => off + t,
+            _ => f64::INFINITY,
+        }
+    }
+
     /// [`sample`](Self::sample) for a caller stepping forward that keeps `seg`: inside the
     /// segment found last, the sample is a few multiplies (no search, no lap division), with
     /// exactly `sample`'s numbers. First and last segments of a pass always take the full

@@ -121,7 +121,9 @@ impl Framer {
         if (self.next as f64) * self.every_s > upto && !end_due {
             return;
         }
-        let sig = engine.signals();
+        // The last step's start (what the trace's row there shows), also once the run has
+        // ended and `signals()` shows its end.
+        let sig = engine.step_signals();
         while (self.next as f64) * self.every_s <= upto {
             let t = self.next as f64 * self.every_s;
             self.next += 1;
@@ -130,16 +132,19 @@ impl Framer {
         // The run's end is shown once, even off the frame grid.
         if end_due {
             self.end_sent = true;
+            let end = engine.signals();
             let last_frame_t_s = (self.next as f64 - 1.0) * self.every_s;
-            if sig.time_s > last_frame_t_s + 1e-9 {
-                out.push(self.cut(engine, &sig, sig.time_s));
+            if end.time_s > last_frame_t_s + 1e-9 {
+                out.push(self.cut(engine, &end, end.time_s));
             }
         }
     }
 
     fn cut(&mut self, engine: &Engine, sig: &Signals, t_s: f64) -> Frame {
         let (s, pose) = engine.kinematics_at(t_s, &mut self.hint);
-        let signals = (sig.time_s > self.last_signals_t_s).then(|| {
+        // The signals go with the frame at (or just after) the instant they show, not with
+        // an earlier frame of the step before it (with 1 s steps that would be up to 1 s off).
+        let signals = (sig.time_s > self.last_signals_t_s && t_s + 1e-9 >= sig.time_s).then(|| {
             self.last_signals_t_s = sig.time_s;
             Box::new(*sig)
         });

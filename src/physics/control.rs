@@ -182,7 +182,7 @@ impl ControlParams {
 
 /// What the controller asks of the loop this step. The loop consumes it as given; the
 /// evaporator's own physics decides how close its outlet gets to `t_evap_c`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Commands {
     pub fan_kg_s: f64,
     pub blend: f64,
@@ -211,30 +211,32 @@ pub struct Sensed {
     pub t_hot_warm_c: f64,
 }
 
-/// The automatic controller's memory: the PI integral of the discharge target, K.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Pi {
-    pub integral: f64,
-}
-
-impl Pi {
-    /// The target discharge temperature TAO, °C: the set-point, an ambient feed-forward and
-    /// a PI on the cabin error, bounded, with conditional-integration anti-windup.
-    pub fn discharge_target_c(&mut self, p: &ControlParams, s: &Sensed, dt: f64) -> f64 {
-        let e = s.t_cabin_c - p.setpoint_c;
-        let base = p.setpoint_c + p.ambient_gain * (p.setpoint_c - s.t_amb_c);
-        // No target above what the heater core can reach (a PTC loop at 60 °C cannot give
-        // 70 °C air): the integral would wind up against it.
-        let hi = (s.t_hot_warm_c - 5.0).clamp(p.setpoint_c, p.discharge_max_c);
-        let lo = p.discharge_min_c.min(hi);
-        let u = base - p.kp_per_k * e - self.integral;
-        // Integrate only when that does not push further into a bound.
-        let saturated_same_way = (u <= lo && e > 0.0) || (u >= hi && e < 0.0);
-        if !saturated_same_way {
-            self.integral = (self.integral + p.ki_per_k_s * e * dt).clamp(-(hi - lo), hi - lo);
-        }
-        (base - p.kp_per_k * e - self.integral).clamp(lo, hi)
-    }
+/// The target discharge temperature TAO, °C, and the rate of the PI integral, K/s: the
+/// set-point, an ambient feed-forward and a PI on the cabin error, bounded, with
+/// conditional-integration anti-windup. The controller is continuous (its integral is a
+/// state the solver integrates like any other), so its answer does not depend on a step:
+/// a production ECU samples at 10–100 Hz, far faster than the cabin's 16 s (docs/model.md,
+/// "Solver").
+pub fn discharge_target(p: &ControlParams, s: &Sensed, integral: f64) -> (f64, f64) {
+    let e = s.t_cabin_c - p.setpoint_c;
+    let base = p.setpoint_c + p.ambient_gain * (p.setpoint_c - s.t_amb_c);
+    // No target above what the heater core can reach (a PTC loop at 60 °C cannot give
+    // 70 °C air): the integral would wind up against it.
+    let hi = (s.t_hot_warm_c - 5.0).clamp(p.setpoint_c, p.discharge_max_c);
+    let lo = p.discharge_min_c.min(hi);
+    let u = base - p.kp_per_k * e - integral;
+    // Integrate only when that does not push further into a bound, nor the integral past
+    // the span of the bounds.
+    let rate = p.ki_per_k_s * e;
+    let saturated_same_way = (u <= lo && e > 0.0) || (u >= hi && e < 0.0);
+    let span = hi - lo;
+    let at_limit = (integral >= span && rate > 0.0) || (integral <= -span && rate < 0.0);
+    let rate = if saturated_same_way || at_limit {
+        0.0
+    } else {
+        rate
+    };
+    (u.clamp(lo, hi), rate)
 }
 
 /// The automatic controller's commands for a discharge target `tao_c` (the structure of a
@@ -310,29 +312,36 @@ fn auto_recirc_frac(p: &ControlParams, h: &HvacParams, s: &Sensed, cool: bool) -
     h.recirc_fraction * (slack_k / p.cold_recirc_band_k).clamp(0.0, 1.0)
 }
 
-/// This step's commands: the dashboard's settings (manual; ideal mode acts on the supply
-/// instead, see [`ideal_source_w`]), the automatic controller's, or nothing (off).
+/// The commands at one state: the dashboard's settings (manual; ideal mode acts on the
+/// supply instead, see [`ideal_source_w`]), the automatic controller's, or nothing (off);
+/// with the rate of the automatic controller's integral, K/s (0 in the other modes).
 #[inline(always)]
-pub fn commands(p: &ControlParams, h: &HvacParams, pi: &mut Pi, s: &Sensed, dt: f64) -> Commands {
+pub fn commands(p: &ControlParams, h: &HvacParams, s: &Sensed, integral: f64) -> (Commands, f64) {
     match p.mode {
-        ControlMode::Manual | ControlMode::Ideal => Commands {
-            fan_kg_s: h.fan_kg_s,
-            blend: h.heat,
-            ac: h.ac,
-            recirc_frac: flap::target(h, h.recirc),
-            t_evap_c: h.t_evap_c,
-        },
+        ControlMode::Manual | ControlMode::Ideal => (
+            Commands {
+                fan_kg_s: h.fan_kg_s,
+                blend: h.heat,
+                ac: h.ac,
+                recirc_frac: flap::target(h, h.recirc),
+                t_evap_c: h.t_evap_c,
+            },
+            0.0,
+        ),
         ControlMode::Auto => {
-            let tao = pi.discharge_target_c(p, s, dt);
-            auto_commands(p, h, s, tao)
+            let (tao, rate) = discharge_target(p, s, integral);
+            (auto_commands(p, h, s, tao), rate)
         }
-        ControlMode::Off => Commands {
-            fan_kg_s: 0.0,
-            blend: 0.0,
-            ac: false,
-            recirc_frac: flap::target(h, h.recirc),
-            t_evap_c: h.t_evap_c,
-        },
+        ControlMode::Off => (
+            Commands {
+                fan_kg_s: 0.0,
+                blend: 0.0,
+                ac: false,
+                recirc_frac: flap::target(h, h.recirc),
+                t_evap_c: h.t_evap_c,
+            },
+            0.0,
+        ),
     }
 }
 
@@ -390,17 +399,19 @@ mod tests {
     #[test]
     fn discharge_target_saturates_without_winding_up() {
         let p = ControlParams::default();
-        let mut pi = Pi::default();
         let s = sensed(50.0, 35.0);
-        for _ in 0..100_000 {
-            assert_eq!(pi.discharge_target_c(&p, &s, 0.1), p.discharge_min_c);
-        }
-        // 22 − 0.3·13 − 4·28 is far below the bound at once: the integral never grew.
-        assert_eq!(pi.integral, 0.0);
+        // 22 − 0.3·13 − 4·28 is far below the bound at once: the integral does not grow.
+        assert_eq!(discharge_target(&p, &s, 0.0), (p.discharge_min_c, 0.0));
+        // Unsaturated, it integrates ki·e; at the bounds' span it stops.
+        let (_, r) = discharge_target(&p, &sensed(22.5, 22.0), 0.0);
+        assert!((r - p.ki_per_k_s * 0.5).abs() < 1e-15, "{r}");
+        let hi = p.discharge_max_c.min(90.0 - 5.0);
+        let span = hi - p.discharge_min_c;
+        assert_eq!(discharge_target(&p, &sensed(22.5, 22.0), span).1, 0.0);
         // At the set-point with no integral: set-point plus the ambient feed-forward.
-        let mut pi = Pi::default();
-        let t = pi.discharge_target_c(&p, &sensed(22.0, -8.0), 0.1);
+        let (t, r) = discharge_target(&p, &sensed(22.0, -8.0), 0.0);
         assert!((t - (22.0 + 0.3 * 30.0)).abs() < 1e-12);
+        assert_eq!(r, 0.0);
     }
 
     #[test]
@@ -486,13 +497,7 @@ mod tests {
             mode: ControlMode::Off,
             ..ControlParams::default()
         };
-        let c = commands(
-            &p,
-            &HvacParams::default(),
-            &mut Pi::default(),
-            &sensed(40.0, 35.0),
-            0.1,
-        );
+        let (c, _) = commands(&p, &HvacParams::default(), &sensed(40.0, 35.0), 0.0);
         assert_eq!((c.fan_kg_s, c.blend, c.ac), (0.0, 0.0, false));
     }
 }

@@ -153,6 +153,14 @@ impl Loads {
 
     /// `self += a x + b y`, load by load (how a step applies two evaluations).
     #[inline(always)]
+    pub fn as_slice(&self) -> &[f64] {
+        &self.0
+    }
+
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.0
+    }
+
     pub fn add_weighted(&mut self, a: f64, x: &Loads, b: f64, y: &Loads) {
         for ((s, x), y) in self.0.iter_mut().zip(&x.0).zip(&y.0) {
             *s += a * x + b * y;

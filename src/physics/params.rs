@@ -9,7 +9,7 @@ use super::convection::ConvectionParams;
 use super::glazing::GlazingParams;
 use super::hvac::HvacParams;
 use super::hvac::heat_source::EvParams;
-use super::model::Integrator;
+use super::model::SolverParams;
 use super::occupants::OccupantParams;
 use super::powertrain::EngineParams;
 use super::radiation::RadiationParams;
@@ -19,10 +19,10 @@ use super::vehicle::VehicleParams;
 use super::ventilation::VentilationParams;
 
 /// Every parameter of the model, by part (each section is the config section of its name).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModelParams {
-    /// How a step combines flux evaluations (config `sim.integrator`).
-    pub integrator: Integrator,
+    /// How the model is integrated (config `sim.integrator`, `sim.tol`).
+    pub solver: SolverParams,
     pub ambient: AmbientParams,
     pub cabin: CabinParams,
     pub surfaces: Surfaces,
@@ -41,30 +41,6 @@ pub struct ModelParams {
     /// Long wave of the walls (config `[radiation]`) and glass optics (`[glazing]`).
     pub radiation: RadiationParams,
     pub glazing: GlazingParams,
-}
-
-impl Default for ModelParams {
-    fn default() -> Self {
-        ModelParams {
-            integrator: Integrator::Ab2,
-            ambient: Default::default(),
-            cabin: Default::default(),
-            surfaces: Default::default(),
-            occupants: Default::default(),
-            ventilation: Default::default(),
-            hvac: Default::default(),
-            control: Default::default(),
-            convection: Default::default(),
-            sun: Default::default(),
-            vehicle: Default::default(),
-            engine: Default::default(),
-            ev: Default::default(),
-            condensation: Default::default(),
-            comfort: Default::default(),
-            radiation: Default::default(),
-            glazing: Default::default(),
-        }
-    }
 }
 
 impl ModelParams {

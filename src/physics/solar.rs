@@ -53,10 +53,10 @@ fn halves(facing: Facing, view: &SunView) -> ([(f64, f64); 2], usize) {
 /// absorbs (as a heating rate of its outer skin) and what the glass lets through.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Solar {
-    /// Absorbed per wall, all components, over its skin's heat capacity, K/s.
-    pub abs_k_s: [f64; N_SURF],
-    /// Absorbed per component (direct, diffuse, reflected) and wall, K/s.
-    pub abs_part_k_s: [[f64; N_SURF]; 3],
+    /// Absorbed per wall, all components, W.
+    pub abs_w: [f64; N_SURF],
+    /// Absorbed per component (direct, diffuse, reflected) and wall, W.
+    pub abs_part_w: [[f64; N_SURF]; 3],
     /// Transmitted through all glass per component, W.
     pub trans_w: [f64; 3],
     pub abs_sum_w: f64,
@@ -91,8 +91,8 @@ impl Solar {
                 tr[2] += a * tau_d * e.reflected;
             }
             for c in 0..3 {
-                s.abs_part_k_s[c][i] = abs[c] * walls.inv_c_out[i];
-                s.abs_k_s[i] += abs[c] * walls.inv_c_out[i];
+                s.abs_part_w[c][i] = abs[c];
+                s.abs_w[i] += abs[c];
                 s.trans_w[c] += tr[c];
                 s.abs_sum_w += abs[c];
                 s.trans_sum_w += tr[c];
@@ -142,7 +142,7 @@ mod tests {
         let s = Solar::new(&w, 0.0, &view);
         // 0.5 × 800 W/m² × 1.2 m², and α 0.3 of it absorbed.
         assert!((s.trans_w[0] - 480.0).abs() < 1e-9, "{}", s.trans_w[0]);
-        let abs_ws = s.abs_part_k_s[0][1] / w.inv_c_out[1];
+        let abs_ws = s.abs_part_w[0][1];
         assert!((abs_ws - 288.0).abs() < 1e-9, "{abs_ws}");
         // From behind the car the same sun reaches the windshield at 60° off normal
         // (cos θ = sin 60° · cos 30° − cos 60° · sin 30°... on the far side: none) and the

@@ -164,7 +164,7 @@ impl Surfaces {
             r(&k("tilt_deg"), s.tilt_deg, 0.0, 180.0)?;
             r(&k("thickness_m"), s.thickness_m, 1e-4, 0.5)?;
             r(&k("k_w_mk"), s.k_w_mk, 1e-3, 500.0)?;
-            r(&k("mass_kg"), s.mass_kg, 0.01, 1000.0)?;
+            r(&k("mass_kg"), s.mass_kg, 0.0, 1000.0)?;
             r(&k("cp_j_kgk"), s.cp_j_kgk, 100.0, 5000.0)?;
             r(&k("absorptivity"), s.absorptivity, 0.0, 1.0)?;
             r(&k("transmissivity"), s.transmissivity, 0.0, 1.0)?;
@@ -276,9 +276,9 @@ pub struct Walls {
     pub g_wall_w_k: [f64; N_SURF],
     /// Inside convection, W/K: `h_i A`.
     pub g_in_w_k: [f64; N_SURF],
-    /// Inverse heat capacities of the skin and the inner surface, K/J.
-    pub inv_c_out: [f64; N_SURF],
-    pub inv_c_in: [f64; N_SURF],
+    /// Heat capacities of the skin and the inner surface, J/K (0: quasi-steady).
+    pub c_out_j_k: [f64; N_SURF],
+    pub c_in_j_k: [f64; N_SURF],
     /// `ε σ A` of the skin, W/K⁴, and the radiant temperature of what it sees (sky, ground,
     /// air near the horizon), K, with its square.
     pub lw_out_w_k4: [f64; N_SURF],
@@ -302,12 +302,12 @@ pub struct WallFlux {
     pub q_mass_w: f64,
     /// From the outside into all skins (convection and long wave), W.
     pub q_out_w: f64,
-    /// The node equations' coefficients, 1/s: skin `dT_o/dt = … − k_oo T_o + k_oi T_i`,
-    /// inner `dT_i/dt = … + k_io T_o − k_ii T_i`.
-    pub k_oo: [f64; N_SURF],
-    pub k_oi: [f64; N_SURF],
-    pub k_io: [f64; N_SURF],
-    pub k_ii: [f64; N_SURF],
+    /// The node equations' conductances, W/K: skin `C_o dT_o/dt = … − g_oo T_o + g_w T_i`,
+    /// inner `C_i dT_i/dt = … + g_w T_o − g_ii T_i` (the solar parts' equations, and the
+    /// solver's Jacobian of them).
+    pub g_oo: [f64; N_SURF],
+    pub g_w: [f64; N_SURF],
+    pub g_ii: [f64; N_SURF],
     /// Conductance of each inner surface into the cabin (air and interior mass), W/K.
     pub g_load_w_k: [f64; N_SURF],
 }
@@ -321,7 +321,8 @@ pub struct WallState<'a> {
     pub t_mass_c: f64,
 }
 
-/// The walls' rates, K/s.
+/// The heat into each wall node, W (`C dT/dt`: the solver takes the capacities apart, so a
+/// wall without heat capacity is quasi-steady, not infinitely fast).
 pub struct WallRates<'a> {
     pub r_in: &'a mut [f64; N_SURF],
     pub r_out: &'a mut [f64; N_SURF],
@@ -363,8 +364,8 @@ impl Walls {
             area_m2: surf.map(|c| c.area_m2),
             g_wall_w_k: surf.map(|c| c.area_m2 / c.r_wall),
             g_in_w_k: surf.map(|c| env.h_in_w_m2k * c.area_m2),
-            inv_c_out: surf.map(|c| 1.0 / c.c_out_j_k),
-            inv_c_in: surf.map(|c| 1.0 / c.c_in_j_k),
+            c_out_j_k: surf.map(|c| c.c_out_j_k),
+            c_in_j_k: surf.map(|c| c.c_in_j_k),
             lw_out_w_k4: surf.map(|c| eps_out(&c) * SIGMA_W_M2K4 * c.area_m2),
             t_env_k,
             t_env2_k2: t_env_k.map(|t| t.powi(2)),
@@ -400,7 +401,7 @@ impl Walls {
     }
 
     /// Each wall's two node equations at state `w`, outside air at `t_amb_c` with
-    /// convection `h_out`; the sun each skin absorbs is `absorbed_k_s` (over its capacity).
+    /// convection `h_out`; the sun each skin absorbs is `absorbed_w`, W.
     /// Skin: `C_o dT_o/dt = h_o A (T_amb − T_o) + ε σ A (T_env⁴ − T_o⁴) − G_w (T_o − T_i) + αE`
     /// (the long wave exact, as `h_r (T_env − T_o)` with `h_r = εσA (T_o² + T_env²)(T_o + T_env)`);
     /// inner: `C_i dT_i/dt = G_w (T_o − T_i) − h_i A (T_i − T_air) − G_r (T_i − T_mass)` with
@@ -411,20 +412,19 @@ impl Walls {
         w: &WallState,
         t_amb_c: f64,
         h_out: f64,
-        absorbed_k_s: &[f64; N_SURF],
+        absorbed_w: &[f64; N_SURF],
         r: WallRates,
     ) -> WallFlux {
         let mut f = WallFlux {
             q_in_w: 0.0,
             q_mass_w: 0.0,
             q_out_w: 0.0,
-            k_oo: [0.0; N_SURF],
-            k_oi: [0.0; N_SURF],
-            k_io: [0.0; N_SURF],
-            k_ii: [0.0; N_SURF],
+            g_oo: [0.0; N_SURF],
+            g_w: [0.0; N_SURF],
+            g_ii: [0.0; N_SURF],
             g_load_w_k: [0.0; N_SURF],
         };
-        for (i, &abs_k_s) in absorbed_k_s.iter().enumerate() {
+        for (i, &abs_w) in absorbed_w.iter().enumerate() {
             let (t_o, t_i) = (w.t_out_c[i], w.t_in_c[i]);
             let t_ok = t_o + K0;
             let g_conv = h_out * self.area_m2[i];
@@ -440,14 +440,12 @@ impl Walls {
             f.q_in_w += q_air;
             f.q_mass_w += q_mass;
             f.q_out_w += q_out;
-            let (ico, ici) = (self.inv_c_out[i], self.inv_c_in[i]);
-            r.r_out[i] = (q_out - q_wall) * ico + abs_k_s;
-            r.r_in[i] = (q_wall - q_air - q_mass) * ici;
-            f.k_oo[i] = (g_conv + g_lw + g_w) * ico;
-            f.k_oi[i] = g_w * ico;
-            f.k_io[i] = g_w * ici;
+            r.r_out[i] = q_out - q_wall + abs_w;
+            r.r_in[i] = q_wall - q_air - q_mass;
+            f.g_oo[i] = g_conv + g_lw + g_w;
+            f.g_w[i] = g_w;
             f.g_load_w_k[i] = self.g_in_w_k[i] + g_r;
-            f.k_ii[i] = (g_w + f.g_load_w_k[i]) * ici;
+            f.g_ii[i] = g_w + f.g_load_w_k[i];
         }
         f
     }
@@ -457,14 +455,14 @@ impl Walls {
     /// a part driven by each sun component (direct, diffuse, reflected; starting at 0) and the
     /// rest, which the ambient, sky and cabin drive. `rises` holds those parts
     /// component-major, each component its inner surfaces' then its skins'; each part's rate
-    /// is written to `rates`. The load of a component is what its inner parts push into the
+    /// is written to `rates` (as heat, W, like the nodes'). The load of a component is what its inner parts push into the
     /// cabin plus what the glass transmits of it (`transmitted_w`), W.
     #[inline(always)]
     pub fn solar_parts(
         &self,
         f: &WallFlux,
         rises: &[f64],
-        absorbed_part_k_s: &[[f64; N_SURF]; 3],
+        absorbed_part_w: &[[f64; N_SURF]; 3],
         transmitted_w: [f64; 3],
         rates: &mut [f64],
     ) -> [f64; 3] {
@@ -474,15 +472,15 @@ impl Walls {
             .iter_mut()
             .zip(rises.chunks_exact(2 * N_SURF))
             .zip(parts)
-            .zip(absorbed_part_k_s)
+            .zip(absorbed_part_w)
         {
             let (rise_in, rise_out) = rise.split_at(N_SURF);
             let (rate_in, rate_out) = rate.split_at_mut(N_SURF);
             for i in 0..N_SURF {
                 let (th_i, th_o) = (rise_in[i], rise_out[i]);
                 *q += f.g_load_w_k[i] * th_i;
-                rate_in[i] = f.k_io[i] * th_o - f.k_ii[i] * th_i;
-                rate_out[i] = abs[i] - f.k_oo[i] * th_o + f.k_oi[i] * th_i;
+                rate_in[i] = f.g_w[i] * th_o - f.g_ii[i] * th_i;
+                rate_out[i] = abs[i] - f.g_oo[i] * th_o + f.g_w[i] * th_i;
             }
         }
         q_sol
@@ -580,7 +578,7 @@ mod tests {
         let mut t_out = [t_amb; N_SURF];
         (t_in[0], t_out[0]) = (t_i, t_o);
         let mut absorbed = [0.0; N_SURF];
-        absorbed[0] = q_sun * 2.0 * w.inv_c_out[0];
+        absorbed[0] = q_sun * 2.0;
         let (mut r_in, mut r_out) = ([0.0; N_SURF], [0.0; N_SURF]);
         let state = WallState {
             t_in_c: &t_in,
@@ -593,9 +591,9 @@ mod tests {
             r_out: &mut r_out,
         };
         w.flux(&state, t_amb, h_o, &absorbed, rates);
-        // 1e-9 K/s on 7.5 kJ/K is 7.5 µW.
+        // Both nodes' net heat within 10 µW.
         assert!(
-            r_out[0].abs() < 1e-9 && r_in[0].abs() < 1e-9,
+            r_out[0].abs() < 1e-5 && r_in[0].abs() < 1e-5,
             "{} {}",
             r_out[0],
             r_in[0]

@@ -385,6 +385,12 @@ impl App {
         }
         let t = step_time(self.engine.steps(), self.engine.dt_s());
         self.engine.advance();
+        if let Some(err) = self.engine.error() {
+            // The run stops here; the trace so far is kept and the status says why.
+            self.say(format!("{err} — the run stopped (R restarts)"));
+            self.finish();
+            return false;
+        }
         for e in self.engine.new_events(&mut self.events_seen) {
             self.status = format!("{:.1} s: {}", e.t_s, e.text());
             if let Some(m) = self.mirror.as_mut() {
@@ -398,7 +404,7 @@ impl App {
         }
         if let Some(w) = self.csv.as_mut()
             && self.rows.take(t)
-            && let Err(e) = w.write(&self.engine.signals())
+            && let Err(e) = w.write(&self.engine.step_signals())
         {
             self.say(format!("trace: {e}"));
             self.csv = None;
@@ -881,15 +887,17 @@ mod tests {
     fn ticks_follow_the_pacer_and_stop_at_the_end() {
         let mut a = app();
         let frame = Duration::from_nanos(33_333_333);
+        // One second of wall time at real time is one simulated second of steps.
+        let per_s = (1.0 / a.engine.dt_s()).round() as u64;
         for _ in 0..30 {
             a.tick(frame, frame);
         }
-        assert_eq!(a.engine.steps(), 10);
+        assert_eq!(a.engine.steps(), per_s);
         a.handle(Action::Pause);
         a.tick(Duration::from_secs(1), frame);
-        assert_eq!(a.engine.steps(), 10);
+        assert_eq!(a.engine.steps(), per_s);
         a.handle(Action::Step);
-        assert_eq!(a.engine.steps(), 11);
+        assert_eq!(a.engine.steps(), per_s + 1);
         a.handle(Action::Pause);
         a.pacer.speed = crate::tui::pacer::SPEEDS.len() - 1;
         while a.summary.is_none() {

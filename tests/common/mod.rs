@@ -99,6 +99,17 @@ pub fn drive_session(a: &mut cabin::tui::app::App) {
     assert_eq!(k, SESSION_PLAN.len(), "the cycle ended before the plan did");
 }
 
+/// The engine step the workbench tests run at, s: 0.1 s (an allowed value), so that keys land
+/// between the default's 1 s steps and a trace has up to ten rows a second.
+pub const TUI_DT_SET: &str = "sim.dt_s=0.1";
+
+/// The defaults with the workbench tests' step.
+pub fn tui_config() -> cabin::config::Config {
+    let mut b = cabin::config::ConfigBuilder::new();
+    b.set(TUI_DT_SET).unwrap();
+    b.build().unwrap()
+}
+
 /// The files of a record → replay test in `dir`: the live trace, the recording, the replay.
 pub fn session_files(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
     (
@@ -115,6 +126,7 @@ pub fn replay(script: &Path, out: &Path, rate_hz: f64) {
         cycle: "lap".into(),
         script: Some(script.to_path_buf()),
         out: Some(out.to_path_buf()),
+        sets: vec![TUI_DT_SET.to_string()],
         rate_hz,
         cycles_dir: PathBuf::from("cycles"),
         ..Default::default()

@@ -58,6 +58,15 @@ impl Coil {
         }
     }
 
+    /// The same coil held at another evaporating temperature (the controller's command).
+    #[inline(always)]
+    pub fn at(&self, t_evap_c: f64) -> Coil {
+        Coil {
+            t_c: t_evap_c,
+            ..*self
+        }
+    }
+
     /// The refrigerant side's duty, W: what holds the coil (at `t_coil_c`, taking `q_air_w`
     /// from the air) at the evaporating temperature, bounded by 0 and the capacity.
     #[inline(always)]

@@ -141,8 +141,14 @@ impl HvacParams {
 
     /// Compressor COP at an ambient temperature (Carnot fraction, bounded).
     pub fn cop(&self, t_amb_c: f64) -> f64 {
-        let te = self.t_evap_c + 273.15;
-        let lift = (t_amb_c + self.t_cond_above_amb_k - self.t_evap_c).max(1.0);
+        self.cop_at(self.t_evap_c, t_amb_c)
+    }
+
+    /// The COP with the evaporator held at `t_evap_c` (the automatic controller raises it).
+    #[inline(always)]
+    pub fn cop_at(&self, t_evap_c: f64, t_amb_c: f64) -> f64 {
+        let te = t_evap_c + 273.15;
+        let lift = (t_amb_c + self.t_cond_above_amb_k - t_evap_c).max(1.0);
         (self.cop_carnot_fraction * te / lift).clamp(self.cop_min, self.cop_max)
     }
 }

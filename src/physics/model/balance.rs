@@ -6,11 +6,14 @@
 //! summed on their own to check that.
 
 use super::flows::{Boundary, Flows};
+use super::solver::SolarBlocks;
 use super::state::{
-    C_CO2, FILM, GLASS, H_CABIN, HEAT_CAP, N_GLASS, N_SOL, NX, State, T_COOLANT, T_DUCT, T_EVAP,
-    T_MASS, T_SKIN, T_SOL, T_SURF, W_CABIN,
+    BLEND, C_CO2, FAN, FILM, GLASS, H_CABIN, HEAT_CAP, N_GLASS, N_SOL, NX, PI_INT, RECIRC, State,
+    T_COOLANT, T_DUCT, T_EVAP, T_MASS, T_SKIN, T_SOL, T_SURF, W_CABIN,
 };
-use super::{Derived, Kinematics, StepOut};
+use super::{Derived, Kinematics, StepOut, WINDSHIELD};
+use crate::physics::control::ControlMode;
+use crate::physics::hvac::evaporator::Coil;
 use crate::physics::hvac::{self, Air, blend, blower, flap, heat_source};
 use crate::physics::load::Loads;
 use crate::physics::psychro::{self, cp_moist, h_liquid_j_kg, h_vapour_j_kg};
@@ -25,8 +28,13 @@ use crate::physics::{
 /// consumer sees of it.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Eval {
+    /// The right-hand side `f` of `M ẋ = f`: heat into each wall node, W; rates elsewhere.
     pub(super) rates: [f64; NX],
     pub(super) out: StepOut,
+    /// The walls' coefficients the solver's solar blocks take.
+    pub(super) blocks: SolarBlocks,
+    /// The controller's commands and integral rate at this state.
+    pub(super) controls: (control::Commands, f64),
 }
 
 impl Default for Eval {
@@ -34,6 +42,8 @@ impl Default for Eval {
         Eval {
             rates: [0.0; NX],
             out: StepOut::default(),
+            blocks: SolarBlocks::default(),
+            controls: (control::Commands::default(), 0.0),
         }
     }
 }
@@ -43,14 +53,17 @@ pub(super) struct Inputs<'a> {
     pub(super) p: &'a ModelParams,
     pub(super) d: &'a Derived,
     pub(super) k: &'a Kinematics,
-    /// The controller's AC switch for this step, and whether the ideal mode acts.
-    pub(super) ac_cmd: bool,
+    /// Whether the ideal mode acts.
     pub(super) ideal: bool,
     pub(super) sol: &'a Solar,
     /// Outside convection coefficient, W/(m² K).
     pub(super) h_out: f64,
     /// Air speed over the body (vehicle and wind), m/s.
     pub(super) v_air_mps: f64,
+    /// The controller's commands and integral rate held as they are (the solver's Jacobian
+    /// differentiates the plant, not the control law's switches: a command that jumps at the
+    /// set-point would make it a spike).
+    pub(super) frozen: Option<(control::Commands, f64)>,
 }
 
 /// What the HVAC loop does at one state.
@@ -90,6 +103,96 @@ struct GlassOut {
     condensing: bool,
 }
 
+/// What the controller and the actuators make of one state: the positions the loop runs
+/// with (after the actuators' lags; a lag of 0 follows the command at once), the compressor
+/// switch, the coil at its commanded evaporating temperature and the compressor's COP
+/// there, and the rates of the controller's integral and of the lagged actuators.
+struct Controls {
+    cmd: control::Commands,
+    pi_rate: f64,
+    fan_kg_s: f64,
+    blend: f64,
+    recirc_frac: f64,
+    ac: bool,
+    coil: Coil,
+    cop: f64,
+    rates: [f64; 4],
+}
+
+/// The controller at state `s` (manual settings, auto, off) with what its sensors see.
+#[inline(always)]
+fn controls(
+    p: &ModelParams,
+    d: &Derived,
+    parked: bool,
+    s: &State,
+    cabin: Air,
+    frozen: Option<(control::Commands, f64)>,
+) -> Controls {
+    let x = &s.x;
+    let ice = p.vehicle.powertrain == Powertrain::Ice;
+    let sensed = if frozen.is_none() && p.control.mode == ControlMode::Auto {
+        let t_c = cabin.t_c;
+        let pw = psychro::pw_from_w(cabin.w, d.p_pa);
+        let r = x[RECIRC];
+        control::Sensed {
+            t_cabin_c: t_c,
+            t_amb_c: d.amb.t_c,
+            t_dew_cabin_c: psychro::dew_point_c(pw),
+            t_glass_c: x[T_SURF + WINDSHIELD],
+            rh_cabin: pw / psychro::p_ws_pa(t_c),
+            t_intake_c: r * t_c + (1.0 - r) * d.amb.t_c,
+            t_hot_c: heat_source::hot_side(x[T_COOLANT]).t_c,
+            t_hot_warm_c: if ice {
+                p.engine.thermostat_c
+            } else {
+                p.ev.t_supply_c
+            },
+        }
+    } else {
+        control::Sensed::default()
+    };
+    let (cmd, pi_rate) = match frozen {
+        Some(f) => f,
+        None => control::commands(&p.control, &p.hvac, &sensed, x[PI_INT]),
+    };
+    let h = &p.hvac;
+    // A lagged actuator moves toward its command; one without a lag is at it.
+    let follow = |x: f64, target: f64, tau: f64| {
+        if tau > 0.0 {
+            (x, (target - x) / tau)
+        } else {
+            (target, 0.0)
+        }
+    };
+    let (fan, r_fan) = follow(x[FAN], cmd.fan_kg_s, h.blower_tau_s);
+    let (bl, r_bl) = follow(x[BLEND], cmd.blend, h.blend_tau_s);
+    let (rc, r_rc) = follow(x[RECIRC], cmd.recirc_frac, h.flap_tau_s);
+    let (coil, cop) = if cmd.t_evap_c == d.coil.t_c {
+        (d.coil, d.cop)
+    } else {
+        (d.coil.at(cmd.t_evap_c), h.cop_at(cmd.t_evap_c, d.amb.t_c))
+    };
+    Controls {
+        cmd,
+        pi_rate,
+        fan_kg_s: fan,
+        blend: bl,
+        recirc_frac: rc,
+        // A belt-driven compressor stops with the engine.
+        ac: cmd.ac && !(ice && parked),
+        coil,
+        cop,
+        rates: [pi_rate, r_fan, r_bl, r_rc],
+    }
+}
+
+/// The controller's commands at state `s` (the actuators start at them).
+pub(super) fn commands_at(p: &ModelParams, d: &Derived, s: &State) -> control::Commands {
+    let cabin = Air::from_hw(s.x[H_CABIN], s.x[W_CABIN]);
+    controls(p, d, false, s, cabin, None).cmd
+}
+
 /// Every flux at state `s`, into `dst`.
 #[inline(always)]
 pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
@@ -99,12 +202,22 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     let cabin = Air::from_hw(h_c, w_c);
     let t_c = cabin.t_c;
     let amb = d.amb;
+    let ice = p.vehicle.powertrain == Powertrain::Ice;
+    let ctl = controls(p, d, k.parked, s, cabin, i.frozen);
+    dst.controls = (ctl.cmd, ctl.pi_rate);
     let rates = &mut dst.rates;
 
     // Walls: what each inner surface pushes into the cabin (air and interior mass); the solar
     // loads by superposition, the ambient load what the rest pushes (transmitted sun goes to
     // the interior mass).
     let (walls, [q_dir, q_dif, q_ref]) = walls(i, x, t_c, rates);
+    dst.blocks = SolarBlocks {
+        c_in_j_k: d.walls.c_in_j_k,
+        c_out_j_k: d.walls.c_out_j_k,
+        g_ii: walls.g_ii,
+        g_oo: walls.g_oo,
+        g_w: walls.g_w,
+    };
     // Water condensing on (or drying from) the glass: the air loses the vapour's enthalpy,
     // the glass node gains it (the film's own enthalpy is lumped with the glass); part of
     // the ambient load, as the surfaces' exchange with the air.
@@ -114,7 +227,6 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     let q_mass = d.interior.to_air_w(x[T_MASS], t_c);
 
     // Powertrain heat through firewall and tunnel (ICE).
-    let ice = p.vehicle.powertrain == Powertrain::Ice;
     let (rpm, q_exh, q_eng) = firewall(i, s, t_c, ice);
 
     // Leakage, by the ram pressure of the air over the body.
@@ -124,12 +236,12 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     // The HVAC loop, then what it and the drive cost.
     let q_met = d.people.q_met_w;
     let q_other = q_met + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven;
-    let lp = hvac_loop(i, s, cabin, m_inf, q_other, ice);
+    let lp = hvac_loop(i, s, &ctl, cabin, m_inf, q_other, ice);
     let p_wheel = p.vehicle.road_load_n(k.speed_mps, k.accel_mps2, k.grade) * k.speed_mps;
-    let cost = costs(i, &lp, p_wheel, ice, k.parked);
+    let cost = costs(i, &lp, ctl.cop, p_wheel, ice, k.parked);
 
     // The stores: cabin air (heat, water, CO₂), interior mass, coolant, coil and ducts.
-    let (m, r) = (s.fan_kg_s, s.recirc_frac);
+    let (m, r) = (ctl.fan_kg_s, ctl.recirc_frac);
     let q_air = lp.q_hvac_w + q_ven + walls.q_in_w + q_mass + q_met + q_exh + q_eng - glass.h_w;
     let people = &d.people;
     let c_vent = flap::intake_co2(c_c, d.c_amb, r);
@@ -148,6 +260,7 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     rates[T_EVAP] = lp.coil_rate_k_s;
     rates[T_DUCT] = lp.duct_rate_k_s;
     rates[HEAT_CAP] = lp.cap_rate_1_s;
+    [rates[PI_INT], rates[FAN], rates[BLEND], rates[RECIRC]] = ctl.rates;
 
     // What crossed the boundary, and what a consumer sees.
     let m_fresh = (1.0 - r) * m;
@@ -178,6 +291,7 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     (o.t_glass_in_c, o.film_g_m2) = (glass.t_inner_c, glass.film_g_m2);
     o.glass_condensing = glass.condensing;
     o.show_state(s, amb.t_c);
+    (o.fan_kg_s, o.blend, o.recirc_frac) = (ctl.fan_kg_s, ctl.blend, ctl.recirc_frac);
 }
 
 /// Engine speed, and the exhaust and engine heat through tunnel and firewall, W (ICE; none
@@ -204,10 +318,10 @@ fn firewall(i: &Inputs, s: &State, t_c: f64, ice: bool) -> (f64, f64, f64) {
 fn walls(i: &Inputs, x: &[f64; NX], t_c: f64, rates: &mut [f64; NX]) -> (WallFlux, [f64; 3]) {
     let (d, sol) = (i.d, i.sol);
     let (head, sol_rates) = rates.split_at_mut(T_SOL);
-    let (r_in, r_out) = head[T_SURF..].split_at_mut(N_SURF);
+    let (r_in, r_out) = head[T_SURF..T_COOLANT].split_at_mut(N_SURF);
     let w = WallState {
         t_in_c: x[T_SURF..T_SKIN].try_into().unwrap(),
-        t_out_c: x[T_SKIN..T_SOL].try_into().unwrap(),
+        t_out_c: x[T_SKIN..T_COOLANT].try_into().unwrap(),
         t_air_c: t_c,
         t_mass_c: x[T_MASS],
     };
@@ -215,9 +329,9 @@ fn walls(i: &Inputs, x: &[f64; NX], t_c: f64, rates: &mut [f64; NX]) -> (WallFlu
         r_in: r_in.try_into().unwrap(),
         r_out: r_out.try_into().unwrap(),
     };
-    let f = d.walls.flux(&w, d.amb.t_c, i.h_out, &sol.abs_k_s, r);
+    let f = d.walls.flux(&w, d.amb.t_c, i.h_out, &sol.abs_w, r);
     let rises = &x[T_SOL..T_SOL + N_SOL];
-    let (abs, trans) = (&sol.abs_part_k_s, sol.trans_w);
+    let (abs, trans) = (&sol.abs_part_w, sol.trans_w);
     let q_sol = d
         .walls
         .solar_parts(&f, rises, abs, trans, &mut sol_rates[..N_SOL]);
@@ -227,9 +341,16 @@ fn walls(i: &Inputs, x: &[f64; NX], t_c: f64, rates: &mut [f64; NX]) -> (WallFlu
 /// Compressor, heater and fuel or battery power at this state; parked, the drive costs
 /// nothing (engine off, no idle fuel; an EV's auxiliaries off).
 #[inline(always)]
-fn costs(i: &Inputs, lp: &LoopOut, p_wheel_w: f64, ice: bool, parked: bool) -> economy::Costs {
+fn costs(
+    i: &Inputs,
+    lp: &LoopOut,
+    cop: f64,
+    p_wheel_w: f64,
+    ice: bool,
+    parked: bool,
+) -> economy::Costs {
     let (p, d) = (i.p, i.d);
-    let p_comp = economy::compressor_w(lp.q_evap_w, d.cop);
+    let p_comp = economy::compressor_w(lp.q_evap_w, cop);
     if ice {
         let mut c = economy::ice_costs(&p.engine, p_comp, lp.p_blower_w);
         if !parked {
@@ -297,13 +418,21 @@ fn flows(loads: Loads, lp: &LoopOut, c: &economy::Costs, p_wheel: f64, b: Bounda
 /// place of coil, core and ducts. `q_other_w` is the rest of the cabin's heat (ideal mode
 /// holds against it).
 #[inline(always)]
-fn hvac_loop(i: &Inputs, s: &State, cabin: Air, m_inf: f64, q_other_w: f64, ice: bool) -> LoopOut {
+fn hvac_loop(
+    i: &Inputs,
+    s: &State,
+    c: &Controls,
+    cabin: Air,
+    m_inf: f64,
+    q_other_w: f64,
+    ice: bool,
+) -> LoopOut {
     let (p, d) = (i.p, i.d);
-    let m = s.fan_kg_s;
+    let m = c.fan_kg_s;
     let p_blower = p.hvac.blower_power_w(m);
     // What reaches the evaporator: the intake mix, warmed by the blower motor.
     let blown = if m > 0.0 {
-        blower::blown(flap::intake(cabin, d.amb, s.recirc_frac), p_blower, m)
+        blower::blown(flap::intake(cabin, d.amb, c.recirc_frac), p_blower, m)
     } else {
         cabin
     };
@@ -318,25 +447,25 @@ fn hvac_loop(i: &Inputs, s: &State, cabin: Air, m_inf: f64, q_other_w: f64, ice:
         q_heater_w: 0.0,
         q_source_w: 0.0,
         q_hvac_w: 0.0,
-        ac: i.ac_cmd,
+        ac: c.ac,
         coil_rate_k_s: 0.0,
         duct_rate_k_s: 0.0,
         loop_rate_k_s: 0.0,
         cap_rate_1_s: 0.0,
     };
     if i.ideal {
-        ideal_loop(i, s, cabin, blown, m_inf, q_other_w, &mut o);
+        ideal_loop(i, m, cabin, blown, m_inf, q_other_w, &mut o);
         return o;
     }
     let x = &s.x;
-    let ev = d.coil.exchange(m, blown, x[T_EVAP], i.ac_cmd);
+    let ev = c.coil.exchange(m, blown, x[T_EVAP], c.ac);
     (o.evap_out, o.q_evap_w) = (ev.out, ev.q_refrigerant_w);
     (o.condensate_kg_s, o.condensate_h_w) = (ev.condensate_kg_s, ev.condensate_h_w);
     o.coil_rate_k_s = ev.rate_k_s;
     let hot = heat_source::hot_side(x[T_COOLANT]);
     if m > 0.0 {
         let (ua, c_hot) = (p.hvac.heater_ua_w_k, p.hvac.coolant_c_w_k);
-        let m_core = blend::through_core(s.blend, m);
+        let m_core = blend::through_core(c.blend, m);
         o.q_heater_w = hvac::heater_core_q(m_core, o.evap_out, ua, hot.t_c, c_hot, hot.q_max_w);
         // Heater then mixing behind the blend door, by enthalpy; then the ducts.
         let mixed = blend::vent(o.evap_out, o.q_heater_w, m);
@@ -346,7 +475,7 @@ fn hvac_loop(i: &Inputs, s: &State, cabin: Air, m_inf: f64, q_other_w: f64, ice:
     }
     if !ice {
         // The EV heater runs while the blend door sends air through the core.
-        let demand = s.blend > 1e-3 && m > 0.0;
+        let demand = c.blend > 1e-3 && m > 0.0;
         let l = d
             .heater_loop
             .rates(demand, o.q_heater_w, x[T_COOLANT], x[HEAT_CAP]);
@@ -362,7 +491,7 @@ fn hvac_loop(i: &Inputs, s: &State, cabin: Air, m_inf: f64, q_other_w: f64, ice:
 #[inline(always)]
 fn ideal_loop(
     i: &Inputs,
-    s: &State,
+    m: f64,
     cabin: Air,
     blown: Air,
     m_inf: f64,
@@ -370,8 +499,7 @@ fn ideal_loop(
     o: &mut LoopOut,
 ) {
     let (p, d) = (i.p, i.d);
-    let m = s.fan_kg_s;
-    let q_ideal = ideal_source_w(i, s, cabin, blown, m_inf, q_other_w);
+    let q_ideal = ideal_source_w(i, m, cabin, blown, m_inf, q_other_w);
     if m <= 0.0 {
         o.q_evap_w = (-q_ideal).max(0.0);
         (o.q_heater_w, o.q_source_w) = (q_ideal.max(0.0), q_ideal.max(0.0));
@@ -436,6 +564,12 @@ fn glass_water(i: &Inputs, x: &[f64; NX], cabin: Air, rates: &mut [f64; NX]) -> 
     for (j, &k) in GLASS.iter().enumerate() {
         let area = walls.area_m2[k];
         let t_node = x[T_SURF + k];
+        if area <= 0.0 {
+            // No such glass (area 0 is allowed): no surface, no water.
+            rates[FILM + j] = 0.0;
+            g.t_inner_c[j] = t_node;
+            continue;
+        }
         let t_s = cabin.t_c + walls.g_in_w_k[k] * (t_node - cabin.t_c) / (area * h_in);
         let film = x[FILM + j];
         let cp = &p.condensation;
@@ -445,7 +579,7 @@ fn glass_water(i: &Inputs, x: &[f64; NX], cabin: Air, rates: &mut [f64; NX]) -> 
             condensation::glass_flux_kg_s(cabin.w, t_s, area, h_in, film, d.p_pa, cp)
         };
         rates[FILM + j] = m_dot;
-        rates[T_SURF + k] += m_dot * h_g * walls.inv_c_in[k];
+        rates[T_SURF + k] += m_dot * h_g;
         g.m_dot_kg_s += m_dot;
         g.t_inner_c[j] = t_s;
         g.film_g_m2[j] = film.max(0.0) * 1e3 / area;
@@ -458,9 +592,8 @@ fn glass_water(i: &Inputs, x: &[f64; NX], cabin: Air, rates: &mut [f64; NX]) -> 
 /// The ideal mode's source, W: the cabin's other heat is the other loads with the blown
 /// supply's, less the latent part (latent gains change the enthalpy, not the temperature).
 #[inline(always)]
-fn ideal_source_w(i: &Inputs, s: &State, cabin: Air, blown: Air, m_inf: f64, q_other: f64) -> f64 {
+fn ideal_source_w(i: &Inputs, m: f64, cabin: Air, blown: Air, m_inf: f64, q_other: f64) -> f64 {
     let (p, d) = (i.p, i.d);
-    let m = s.fan_kg_s;
     let (t_c, w_c) = (cabin.t_c, cabin.w);
     let supply = m * (blown.h_j_kg - cabin.h_j_kg);
     let dw_rate = m * (blown.w - w_c) + m_inf * (d.amb.w - w_c) + d.people.moisture_kg_s;

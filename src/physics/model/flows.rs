@@ -46,49 +46,64 @@ pub struct Flows {
     pub throughput_w: f64,
 }
 
+/// How many numbers a [`Flows`] holds (the solver's quadrature works on them as a vector).
+pub const NF: usize = 10 + 14 + 3;
+
+/// The scalar fields of [`Flows`], listed once for `to_array` and `add_array`.
+macro_rules! for_each_scalar {
+    ($f:ident, $m:ident) => {
+        $m!(
+            $f,
+            q_evap_w,
+            p_compressor_w,
+            p_blower_w,
+            q_heater_w,
+            p_heater_w,
+            condensate_kg_s,
+            glass_water_kg_s,
+            fog_kg_s,
+            fuel_hvac_kg_s,
+            fuel_traction_kg_s,
+            p_hvac_battery_w,
+            p_drive_battery_w,
+            p_traction_w,
+            throughput_w
+        )
+    };
+}
+
 impl Flows {
-    /// `self += a x + b y`, flow by flow (how a step applies its evaluations).
+    /// Every number, in a fixed order: the loads, the scalars, the boundary.
     #[inline(always)]
-    pub fn add_weighted(&mut self, a: f64, x: &Flows, b: f64, y: &Flows) {
-        let f = |s: &mut f64, x: f64, y: f64| *s += a * x + b * y;
-        self.loads.add_weighted(a, &x.loads, b, &y.loads);
-        f(&mut self.q_evap_w, x.q_evap_w, y.q_evap_w);
-        f(&mut self.p_compressor_w, x.p_compressor_w, y.p_compressor_w);
-        f(&mut self.p_blower_w, x.p_blower_w, y.p_blower_w);
-        f(&mut self.q_heater_w, x.q_heater_w, y.q_heater_w);
-        f(&mut self.p_heater_w, x.p_heater_w, y.p_heater_w);
-        f(
-            &mut self.condensate_kg_s,
-            x.condensate_kg_s,
-            y.condensate_kg_s,
-        );
-        f(
-            &mut self.glass_water_kg_s,
-            x.glass_water_kg_s,
-            y.glass_water_kg_s,
-        );
-        f(&mut self.fog_kg_s, x.fog_kg_s, y.fog_kg_s);
-        f(&mut self.fuel_hvac_kg_s, x.fuel_hvac_kg_s, y.fuel_hvac_kg_s);
-        f(
-            &mut self.fuel_traction_kg_s,
-            x.fuel_traction_kg_s,
-            y.fuel_traction_kg_s,
-        );
-        f(
-            &mut self.p_hvac_battery_w,
-            x.p_hvac_battery_w,
-            y.p_hvac_battery_w,
-        );
-        f(
-            &mut self.p_drive_battery_w,
-            x.p_drive_battery_w,
-            y.p_drive_battery_w,
-        );
-        f(&mut self.p_traction_w, x.p_traction_w, y.p_traction_w);
-        f(&mut self.throughput_w, x.throughput_w, y.throughput_w);
-        let (s, x, y) = (&mut self.boundary, &x.boundary, &y.boundary);
-        f(&mut s.energy_w, x.energy_w, y.energy_w);
-        f(&mut s.water_kg_s, x.water_kg_s, y.water_kg_s);
-        f(&mut s.co2_kg_s, x.co2_kg_s, y.co2_kg_s);
+    pub fn to_array(&self) -> [f64; NF] {
+        let mut a = [0.0; NF];
+        a[..10].copy_from_slice(self.loads.as_slice());
+        let mut k = 10;
+        macro_rules! put {
+            ($f:ident, $($n:ident),*) => { $( a[k] = $f.$n; k += 1; )* };
+        }
+        let f = self;
+        for_each_scalar!(f, put);
+        a[k] = f.boundary.energy_w;
+        a[k + 1] = f.boundary.water_kg_s;
+        a[k + 2] = f.boundary.co2_kg_s;
+        a
+    }
+
+    /// `self += a`, number by number in [`to_array`](Self::to_array)'s order.
+    #[inline(always)]
+    pub fn add_array(&mut self, a: &[f64; NF]) {
+        for (s, x) in self.loads.as_mut_slice().iter_mut().zip(&a[..10]) {
+            *s += x;
+        }
+        let mut k = 10;
+        macro_rules! add {
+            ($f:ident, $($n:ident),*) => { $( $f.$n += a[k]; k += 1; )* };
+        }
+        let f = self;
+        for_each_scalar!(f, add);
+        f.boundary.energy_w += a[k];
+        f.boundary.water_kg_s += a[k + 1];
+        f.boundary.co2_kg_s += a[k + 2];
     }
 }

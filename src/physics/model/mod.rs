@@ -9,18 +9,19 @@
 mod balance;
 mod flows;
 mod memo;
+pub mod solver;
 pub mod state;
 
 use super::ModelParams;
 use super::cabin::AirNode;
 use super::coil::saturate_excess;
 use super::comfort;
-use super::control::{self, ControlMode, Pi};
+use super::control::{self, ControlMode};
 use super::convection::Convection;
 use super::hvac::duct::Duct;
 use super::hvac::evaporator::Coil;
-use super::hvac::heat_source::{self, HeaterLoop};
-use super::hvac::{Air, HvacParams, flap};
+use super::hvac::heat_source::HeaterLoop;
+use super::hvac::{Air, flap};
 use super::interior::InteriorMass;
 use super::occupants::Emissions;
 use super::powertrain::Firewall;
@@ -34,19 +35,46 @@ use balance::{Eval, Inputs, eval};
 pub use flows::{Boundary, Flows};
 use memo::HCache;
 use serde::{Deserialize, Serialize};
+pub use solver::SolverStats;
+use solver::{Rhs, Ros2};
 pub use state::State;
 use state::{
-    H_CABIN, N_GLASS, NX, T_COOLANT, T_DUCT, T_EVAP, T_MASS, T_SKIN, T_SOL, T_SURF, W_CABIN,
+    BLEND, FAN, H_CABIN, N_GLASS, N_MAIN, NX, RECIRC, T_COOLANT, T_DUCT, T_EVAP, T_MASS, T_SKIN,
+    T_SURF, W_CABIN,
 };
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
-    /// Heun's method (explicit trapezoid): two evaluations per step.
-    Heun,
-    /// Adams–Bashforth 2: one evaluation per step, reusing the last step's.
-    Ab2,
+    /// The Rosenbrock–W method ROS2 with error control (`solver.rs`): stiff-stable, steps
+    /// as long as `sim.tol` allows, never longer than `sim.dt_s`.
+    Ros2,
+    /// Classical explicit Runge–Kutta 4 at the fixed step `sim.dt_s`, no error control: the
+    /// plain method kept as the solver's test oracle (stable only for steps below the
+    /// fastest time constant; walls need heat capacity).
+    Rk4,
 }
+
+/// How the model is integrated (config `[sim]` without the step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverParams {
+    pub integrator: Integrator,
+    /// Local error per step, in units of `state::SCALE` (`sim.tol`).
+    pub tol: f64,
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        SolverParams {
+            integrator: Integrator::Ros2,
+            tol: DEFAULT_TOL,
+        }
+    }
+}
+
+/// The default tolerance: the cabin air within 0.05 K of the converged answer on the
+/// checked cases (docs/model.md, "Solver").
+pub const DEFAULT_TOL: f64 = 0.05;
 
 /// What the drive cycle and route give the model at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -130,9 +158,6 @@ impl StepOut {
         self.gear = s.gear;
         self.pitch_deg = s.pitch_deg;
         self.roll_deg = s.roll_deg;
-        self.fan_kg_s = s.fan_kg_s;
-        self.recirc_frac = s.recirc_frac;
-        self.blend = s.blend;
         self.t_amb_c = t_amb_c;
     }
 }
@@ -213,7 +238,7 @@ fn stored_energy(d: &Derived, s: &State) -> f64 {
     d.walls.add_stored_energy_j(
         air_and_mass + hvac,
         &s.x[T_SURF..T_SKIN],
-        &s.x[T_SKIN..T_SOL],
+        &s.x[T_SKIN..T_COOLANT],
     )
 }
 
@@ -243,7 +268,7 @@ fn condense_fog(d: &Derived, x: &mut [f64; NX]) -> (f64, f64) {
 }
 
 /// The windshield's index among the surfaces (the controller's fogging sensor).
-const WINDSHIELD: usize = 1;
+pub(super) const WINDSHIELD: usize = 1;
 const _: () = assert!(same_name(SURFACE_NAMES[WINDSHIELD], "windshield"));
 
 const fn same_name(a: &str, b: &str) -> bool {
@@ -273,14 +298,32 @@ fn lag_factor(dt: f64, tau: f64) -> f64 {
     }
 }
 
-/// The model: parameters, derived constants and state.
+/// The mass diagonal of the main states (`M ẋ = f`): the walls' heat capacities, J/K, and
+/// 1 for the rest.
+fn mass_diag(d: &Derived) -> [f64; N_MAIN] {
+    let mut m = [1.0; N_MAIN];
+    m[T_SURF..T_SKIN].copy_from_slice(&d.walls.c_in_j_k);
+    m[T_SKIN..T_COOLANT].copy_from_slice(&d.walls.c_out_j_k);
+    m
+}
+
+/// Plausible bounds of the states a step checks, by kind: beyond them the answer is not a
+/// car's (cabin air −100…250 °C; walls, interior, coolant, coil and ducts −150…600 °C).
+fn out_of_bounds(i: usize, v: f64) -> bool {
+    match i {
+        _ if !v.is_finite() => true,
+        T_MASS | T_COOLANT | T_EVAP | T_DUCT => !(-150.0..=600.0).contains(&v),
+        _ if (T_SURF..T_COOLANT).contains(&i) => !(-150.0..=600.0).contains(&v),
+        _ => false,
+    }
+}
+
+/// The model: parameters, derived constants, state and the solver.
 #[derive(Debug, Clone)]
 pub struct Model {
     params: ModelParams,
     d: Derived,
     state: State,
-    /// The auto controller's integrator.
-    pi: Pi,
     /// The speeds the current gear holds between, km/h (`Vehicle::gear_band_kmh`).
     gear_band_kmh: (f64, f64),
     /// The sun, refreshed every `SUN_REFRESH_S` simulated seconds.
@@ -294,16 +337,12 @@ pub struct Model {
     residuals: [f64; 3],
     /// Stored energy after the last step, J.
     stored_j: f64,
-    /// Two evaluations: the last step's first (what consumers see, at `cur ^ 1`) and the
-    /// slot the next goes to (`cur`; also Heun's second stage).
-    evals: [Eval; 2],
-    cur: usize,
-    /// Whether AB2 may use the last step's evaluation (same dt, no setting changed since).
-    have_prev: bool,
-    prev_dt: f64,
-    /// Lag factors for the current dt: blower, blend, flap, body.
+    /// The evaluation at the start of the last step (what consumers see).
+    shown: Eval,
+    solver: Ros2,
+    /// The body's attitude lag for the current dt.
     lag_dt: f64,
-    lag: [f64; 4],
+    lag_body: f64,
     h_cache: HCache,
     /// Sun on the surfaces for the sun of `sun_t_s` and a heading (radians): on a straight
     /// road it changes when the sun is moved, every `SUN_REFRESH_S`.
@@ -324,7 +363,7 @@ impl Model {
         x[state::W_CABIN] = w0;
         x[state::C_CO2] = d.c_amb;
         x[T_MASS] = t0;
-        x[T_SURF..T_SOL].fill(t0);
+        x[T_SURF..T_COOLANT].fill(t0);
         // A cold start: the EV's heater loop at the ambient too.
         x[T_COOLANT] = match p.vehicle.powertrain {
             Powertrain::Ice => p.engine.t_coolant_init_c.unwrap_or(p.ambient.t_c),
@@ -332,18 +371,15 @@ impl Model {
         };
         let state = State {
             x,
-            fan_kg_s: 0.0,
-            recirc_frac: 0.0,
-            blend: 0.0,
             gear: 0,
             pitch_deg: 0.0,
             roll_deg: 0.0,
         };
+        let tol = p.solver.tol;
         let mut m = Model {
             params,
             d,
             state,
-            pi: Pi::default(),
             gear_band_kmh: (f64::INFINITY, f64::NEG_INFINITY),
             sun: SunState::default(),
             sun_t_s: f64::NEG_INFINITY,
@@ -351,26 +387,21 @@ impl Model {
             integrated: Flows::default(),
             residuals: [0.0; 3],
             stored_j: 0.0,
-            evals: [Eval::default(), Eval::default()],
-            cur: 0,
-            have_prev: false,
-            prev_dt: 0.0,
+            shown: Eval::default(),
+            solver: Ros2::new(tol),
             lag_dt: f64::NAN,
-            lag: [1.0; 4],
+            lag_body: 1.0,
             h_cache: HCache::new(),
             solar_memo: None,
         };
         // Actuators start where the controls are (the engine was not just switched on).
-        let c = m.commands(0.0);
+        let c = balance::commands_at(&m.params, &m.d, &m.state);
         let s = &mut m.state;
-        s.fan_kg_s = c.fan_kg_s;
-        s.blend = c.blend;
-        s.recirc_frac = c.recirc_frac;
+        (s.x[FAN], s.x[BLEND], s.x[RECIRC]) = (c.fan_kg_s, c.blend, c.recirc_frac);
         // The coil and the ducts start at the intake's temperature (soaked with it).
         let cabin0 = Air::from_tw(t0, w0);
-        let t_intake = flap::intake(cabin0, m.d.amb, s.recirc_frac).t_c;
+        let t_intake = flap::intake(cabin0, m.d.amb, c.recirc_frac).t_c;
         (s.x[T_EVAP], s.x[T_DUCT]) = (t_intake, t_intake);
-        m.pi = Pi::default();
         m.stored_j = m.stored_energy_j();
         m
     }
@@ -398,16 +429,16 @@ impl Model {
         self.gear_band_kmh = (f64::INFINITY, f64::NEG_INFINITY);
         self.h_cache = HCache::new();
         self.solar_memo = None;
-        self.have_prev = false;
+        self.solver.tol = self.params.solver.tol;
+        self.solver.invalidate();
         Ok(())
     }
 
     /// Take a new outdoor boundary between steps (a weather file's air, wind and sun): the
     /// parameters' ambient and wind become its, the constants that depend on them are derived
     /// again, and its sun replaces the clear sky from the next step on. Unlike a setting, the
-    /// integrator's history, the convection memo (a function of the air speed alone) and the
-    /// ideal mode's pull-down time (of the start) are kept: the boundary moves on, as the sun
-    /// does.
+    /// convection memo (a function of the air speed alone) and the ideal mode's pull-down
+    /// time (of the start) are kept: the boundary moves on, as the sun does.
     pub fn set_outdoor(&mut self, o: &super::outdoor::Outdoor) {
         o.apply_to(&mut self.params);
         let (p, d) = (&self.params, &self.d);
@@ -420,6 +451,7 @@ impl Model {
         self.d.tc_ideal_s = tc_ideal_s;
         self.given_sun = Some(o.sun);
         self.sun_t_s = f64::NEG_INFINITY;
+        self.solver.invalidate();
     }
 
     /// Every flow integrated over the run so far, J and kg.
@@ -430,6 +462,11 @@ impl Model {
     /// The last step's conservation residuals: J, kg water, kg CO₂.
     pub fn residuals(&self) -> [f64; 3] {
         self.residuals
+    }
+
+    /// The solver's work so far.
+    pub fn solver_stats(&self) -> SolverStats {
+        self.solver.stats
     }
 
     /// The state now.
@@ -469,7 +506,7 @@ impl Model {
     /// What the last step computed at the state it started from (or what [`peek`](Self::peek)
     /// computed at the current one).
     pub fn out(&self) -> StepOut {
-        let mut o = self.evals[self.cur ^ 1].out;
+        let mut o = self.shown.out;
         o.stored_energy_j = self.stored_j;
         o
     }
@@ -497,25 +534,25 @@ impl Model {
 
     /// Operative temperature of [`out`](Self::out), °C (ISO 7726, `comfort.air_speed_m_s`).
     pub fn out_t_operative_c(&self) -> f64 {
-        let o = &self.evals[self.cur ^ 1].out;
+        let o = &self.shown.out;
         let v = self.params.comfort.air_speed_m_s;
         comfort::operative_temperature_c(o.t_cabin_c, self.mean_radiant_c(o), v)
     }
 
     /// Cabin CO₂ of [`out`](Self::out), kg/kg dry air.
     pub fn out_c_co2(&self) -> f64 {
-        self.evals[self.cur ^ 1].out.c_co2
+        self.shown.out.c_co2
     }
 
     /// Whether water condenses on a glass in [`out`](Self::out) (without copying it).
     pub fn out_glass_condensing(&self) -> bool {
-        self.evals[self.cur ^ 1].out.glass_condensing
+        self.shown.out.glass_condensing
     }
 
     /// The glass in [`out`](Self::out): the thickest water film on any glass, g/m², the
     /// coldest glass's inner surface, °C, and the cabin's humidity ratio, kg/kg.
     pub fn out_glass_state(&self) -> (f64, f64, f64) {
-        let o = &self.evals[self.cur ^ 1].out;
+        let o = &self.shown.out;
         let film = o.film_g_m2.iter().fold(0.0, |a: f64, &b| a.max(b));
         let t_min = o.t_glass_in_c.iter().fold(f64::INFINITY, |a, &b| a.min(b));
         (film, t_min, o.w_cabin)
@@ -523,59 +560,18 @@ impl Model {
 
     /// Cabin temperature of [`out`](Self::out), °C.
     pub fn out_t_cabin_c(&self) -> f64 {
-        self.evals[self.cur ^ 1].out.t_cabin_c
+        self.shown.out.t_cabin_c
     }
 
     /// Make [`out`](Self::out) show the flows at the current state without stepping (before
-    /// the first step and after the last): one step on a copy, seen from its start.
-    pub fn peek(&mut self, dt: f64, k: &Kinematics) {
-        let mut probe = self.clone();
-        probe.step(dt, k, k);
-        self.evals[self.cur ^ 1] = probe.evals[probe.cur ^ 1];
-    }
-
-    /// Loop commands for this step from the controller (manual settings, auto, off), at
-    /// what its sensors see of the state.
-    #[inline(always)]
-    fn commands(&mut self, dt: f64) -> control::Commands {
-        let (p, s, d) = (&self.params, &self.state, &self.d);
-        let sensed = if p.control.mode == ControlMode::Auto {
-            let t_c = s.t_cabin_c();
-            let pw = psychro::pw_from_w(s.w_cabin(), d.p_pa);
-            let r = s.recirc_frac;
-            let ice = p.vehicle.powertrain == Powertrain::Ice;
-            control::Sensed {
-                t_cabin_c: t_c,
-                t_amb_c: d.amb.t_c,
-                t_dew_cabin_c: psychro::dew_point_c(pw),
-                t_glass_c: s.x[T_SURF + WINDSHIELD],
-                rh_cabin: pw / psychro::p_ws_pa(t_c),
-                t_intake_c: r * t_c + (1.0 - r) * d.amb.t_c,
-                t_hot_c: heat_source::hot_side(s.x[T_COOLANT]).t_c,
-                t_hot_warm_c: if ice {
-                    p.engine.thermostat_c
-                } else {
-                    p.ev.t_supply_c
-                },
-            }
-        } else {
-            control::Sensed::default()
-        };
-        control::commands(&p.control, &p.hvac, &mut self.pi, &sensed, dt)
-    }
-
-    /// The coil at the commanded evaporator temperature (and the compressor's COP there),
-    /// rebuilt only when the command moves.
-    #[inline(always)]
-    fn set_coil(&mut self, t_evap_c: f64) {
-        if (t_evap_c - self.d.coil.t_c).abs() > 1e-3 {
-            let h = HvacParams {
-                t_evap_c,
-                ..self.params.hvac.clone()
-            };
-            self.d.coil = Coil::new(&h, self.d.p_pa);
-            self.d.cop = h.cop(self.d.amb.t_c);
-        }
+    /// the first step and after the last).
+    pub fn peek(&mut self, k: &Kinematics) {
+        self.refresh_solar(k.t_s, k.yaw_rad);
+        self.shift(k.speed_mps);
+        let mut e = Eval::default();
+        let x = self.state.x;
+        self.evaluate(&x, k, &mut e);
+        self.shown = e;
     }
 
     /// Sun on the surfaces at the step's start (sun and heading), memoised.
@@ -611,125 +607,200 @@ impl Model {
         }
     }
 
-    /// Advance the state by `dt` seconds from kinematics `k0` (start of the step) to `k1`
-    /// (its end). Every evaluation is conservative, so any weighted sum of them is too:
-    /// AB2 applies 1.5 × this step's fluxes − 0.5 × the last's, Heun averages the fluxes at
-    /// the start and at an Euler prediction of the end. Controller, gear, sun and actuator
-    /// lags are sampled once per step. The evaluation at the start is what [`out`](Self::out)
-    /// shows.
+    /// One evaluation at continuous state `x` and kinematics `k` (the discrete parts, the
+    /// sun and the convection memo as they stand).
     #[inline(always)]
-    pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) {
+    fn evaluate(&mut self, x: &[f64; NX], k: &Kinematics, dst: &mut Eval) {
+        let (p, d, st, memo) = (&self.params, &self.d, &self.state, &self.solar_memo);
+        evaluate_with(p, d, st, memo, &mut self.h_cache, x, k, None, dst);
+    }
+
+    /// Advance the state by `dt` seconds from kinematics `k0` (start) to `k1` (end; the
+    /// speed is linear between them, the acceleration, grade, heading and parking `k0`'s:
+    /// the engine gives one piece of the cycle between two of its samples). The solver
+    /// takes as many steps as the tolerance needs (`solver.rs`); gear, sun and the body's
+    /// attitude are sampled once at the start. The evaluation at the start is what
+    /// [`out`](Self::out) shows. A state that is not finite, or a temperature beyond
+    /// physical bounds, stops the run: the error names the simulated time and the node.
+    pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) -> Result<(), String> {
+        self.step_piece(dt, k0, k1, true)
+    }
+
+    /// [`step`](Self::step) for a later piece of one engine step: what consumers see stays
+    /// the first piece's start.
+    pub fn step_more(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) -> Result<(), String> {
+        self.step_piece(dt, k0, k1, false)
+    }
+
+    fn step_piece(
+        &mut self,
+        dt: f64,
+        k0: &Kinematics,
+        k1: &Kinematics,
+        show: bool,
+    ) -> Result<(), String> {
         if dt != self.lag_dt {
-            let (h, v) = (&self.params.hvac, &self.params.vehicle);
-            self.lag = [
-                lag_factor(dt, h.blower_tau_s),
-                lag_factor(dt, h.blend_tau_s),
-                lag_factor(dt, h.flap_tau_s),
-                lag_factor(dt, v.body_tau_s),
-            ];
+            self.lag_body = lag_factor(dt, self.params.vehicle.body_tau_s);
             self.lag_dt = dt;
         }
-        let cmd = self.commands(dt);
-        self.set_coil(cmd.t_evap_c);
-        let e_before = self.stored_j;
         self.refresh_solar(k0.t_s, k0.yaw_rad);
         self.shift(k0.speed_mps);
-        // A belt-driven compressor stops with the engine.
-        let ice = self.params.vehicle.powertrain == Powertrain::Ice;
-        let (a, b) = self.evaluate(dt, k0, k1, cmd.ac && !(ice && k0.parked));
-        let (e1, e0) = (&self.evals[self.cur], &self.evals[self.cur ^ 1]);
-        let (ad, bd) = (a * dt, b * dt);
-        let s = &mut self.state;
-        let (w_before, c_before) = (stored_water(&self.d, s), s.c_co2());
-        for ((x, r1), r0) in s.x.iter_mut().zip(&e1.rates).zip(&e0.rates) {
-            *x += ad * r1 + bd * r0;
+        let e_before = self.stored_j;
+        let (w_before, c_before) = (stored_water(&self.d, &self.state), self.state.c_co2());
+        let mass = mass_diag(&self.d);
+        let kin_at = |s: f64| {
+            let mut k = *k0;
+            k.t_s = k0.t_s + s;
+            if dt > 0.0 {
+                k.speed_mps = k0.speed_mps + (k1.speed_mps - k0.speed_mps) * (s / dt);
+            }
+            k
+        };
+        let mut bound = [0.0; 3];
+        let mut fog = (0.0, 0.0);
+        let mut s0 = 0.0;
+        let mut first = show;
+        let mut e1 = Eval::default();
+        let mut tmp = Eval::default();
+        while s0 < dt {
+            let remaining = dt - s0;
+            let ka = kin_at(s0);
+            let x = self.state.x;
+            self.evaluate(&x, &ka, &mut e1);
+            if first {
+                self.shown = e1;
+                first = false;
+            }
+            let r1 = Rhs::of(&e1);
+            let (step, tau) = match self.params.solver.integrator {
+                Integrator::Ros2 => {
+                    // Land on the piece's end in equal steps near the suggested size.
+                    let suggest = self.solver.tau_next.min(remaining);
+                    let mut tau = remaining / (remaining / suggest).ceil().max(1.0);
+                    let step = loop {
+                        let kb = kin_at(s0 + tau);
+                        let (p, d, st, memo) =
+                            (&self.params, &self.d, &self.state, &self.solar_memo);
+                        let hc = &mut self.h_cache;
+                        let frozen = Some(e1.controls);
+                        let mut f = |xx: &[f64; NX], stage: solver::Stage| {
+                            let (k, fz) = match stage {
+                                solver::Stage::End => (kb, None),
+                                solver::Stage::Jacobian => (ka, frozen),
+                            };
+                            evaluate_with(p, d, st, memo, hc, xx, &k, fz, &mut tmp);
+                            Rhs::of(&tmp)
+                        };
+                        match self.solver.try_step(&x, &mass, &r1, tau, &mut f) {
+                            Ok(st) => break st,
+                            Err(t) => tau = t.min(remaining),
+                        }
+                    };
+                    (step, tau)
+                }
+                Integrator::Rk4 => {
+                    let tau = remaining;
+                    let (km, kb) = (kin_at(s0 + 0.5 * tau), kin_at(s0 + tau));
+                    let (p, d, st, memo) = (&self.params, &self.d, &self.state, &self.solar_memo);
+                    let hc = &mut self.h_cache;
+                    let mut f = |xx: &[f64; NX], k: &Kinematics| {
+                        evaluate_with(p, d, st, memo, hc, xx, k, None, &mut tmp);
+                        Rhs::of(&tmp)
+                    };
+                    let st = solver::rk4(&x, &mass, &r1, tau, &km, &kb, &mut f);
+                    self.solver.stats.steps += 1;
+                    (st, tau)
+                }
+            };
+            self.state.x = step.x;
+            self.integrated.add_array(&step.flows);
+            let nb = step.flows.len() - 3;
+            for (b, f) in bound.iter_mut().zip(&step.flows[nb..]) {
+                *b += f;
+            }
+            let (fog_kg, fog_j) = condense_fog(&self.d, &mut self.state.x);
+            self.integrated.fog_kg_s += fog_kg;
+            fog = (fog.0 + fog_kg, fog.1 + fog_j);
+            s0 = if remaining - tau <= 1e-12 * dt {
+                dt
+            } else {
+                s0 + tau
+            };
+            if let Some(i) = (0..NX).find(|&i| out_of_bounds(i, self.state.x[i])) {
+                let v = self.state.x[i];
+                let what = if v.is_finite() {
+                    format!("{v:.4e} out of physical range")
+                } else {
+                    "not finite".to_string()
+                };
+                return Err(format!(
+                    "solver: {} {what} at t = {:.3} s (the inputs give a state no car \
+                     reaches; check the values set)",
+                    state::name(i),
+                    k0.t_s + s0
+                ));
+            }
+            let t_air = self.state.t_cabin_c();
+            let w = self.state.w_cabin();
+            if !(-100.0..=250.0).contains(&t_air) || w.is_nan() || w < -1e-9 {
+                return Err(format!(
+                    "solver: cabin air at {t_air:.1} °C, humidity {:.4} kg/kg, out of physical \
+                     range at t = {:.3} s",
+                    self.state.w_cabin(),
+                    k0.t_s + s0
+                ));
+            }
         }
-        let (fog_kg, fog_j) = condense_fog(&self.d, &mut s.x);
-        let (f1, f0) = (&e1.out.flows, &e0.out.flows);
-        self.integrated.add_weighted(ad, f1, bd, f0);
-        // What crossed the boundary in this step, J and kg.
-        let (b1, b0) = (&f1.boundary, &f0.boundary);
-        let bound = [
-            ad * b1.energy_w + bd * b0.energy_w - fog_j,
-            ad * b1.water_kg_s + bd * b0.water_kg_s - fog_kg,
-            ad * b1.co2_kg_s + bd * b0.co2_kg_s,
-        ];
-        self.integrated.fog_kg_s += fog_kg;
-        self.cur ^= 1;
 
-        // Actuators and body attitude follow their targets.
-        let [lb, lbl, lf, lbody] = self.lag;
-        let (p, k) = (&self.params, k0);
-        s.fan_kg_s += (cmd.fan_kg_s - s.fan_kg_s) * lb;
-        s.blend += (cmd.blend - s.blend) * lbl;
-        s.recirc_frac += (cmd.recirc_frac - s.recirc_frac) * lf;
-        let v = &p.vehicle;
-        s.pitch_deg += (v.pitch_deg_per_mps2 * k.accel_mps2 - s.pitch_deg) * lbody;
-        s.roll_deg += (v.roll_deg_per_mps2 * k.a_lat_mps2 - s.roll_deg) * lbody;
+        // The body's attitude follows its targets (shown only).
+        let (v, s, l) = (&self.params.vehicle, &mut self.state, self.lag_body);
+        s.pitch_deg += (v.pitch_deg_per_mps2 * k0.accel_mps2 - s.pitch_deg) * l;
+        s.roll_deg += (v.roll_deg_per_mps2 * k0.a_lat_mps2 - s.roll_deg) * l;
 
         // Conservation: what the stores gained against the boundary flows, summed
         // independently of the updates.
         let d = &self.d;
         let stored = stored_energy(d, s);
         self.residuals = [
-            (stored - e_before) - bound[0],
-            stored_water(d, s) - w_before - bound[1],
+            (stored - e_before) - (bound[0] - fog.1),
+            stored_water(d, s) - w_before - (bound[1] - fog.0),
             d.air.m_da_kg * (s.c_co2() - c_before) - bound[2],
         ];
         self.stored_j = stored;
+        Ok(())
     }
+}
 
-    /// This step's evaluations into `evals`: at the start (slot `cur`) and, for Heun, at an
-    /// Euler prediction of the end (the other slot). Returns the weights of the two.
-    #[inline(always)]
-    fn evaluate(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics, ac_cmd: bool) -> (f64, f64) {
-        let (p, d) = (&self.params, &self.d);
-        // Borrowed, not copied: the memo is only refreshed in `refresh_solar`.
-        let Some((_, sol)) = &self.solar_memo else {
-            unreachable!("refresh_solar fills the memo")
-        };
-        let ideal = p.control.mode == ControlMode::Ideal;
-        let v0 = d.conv.air_speed_mps(k0.speed_mps, k0.yaw_rad);
-        let h0 = self.h_cache.get(&d.conv, v0);
-        let mut inputs = Inputs {
-            p,
-            d,
-            k: k0,
-            ac_cmd,
-            ideal,
-            sol,
-            h_out: h0,
-            v_air_mps: v0,
-        };
-        let cur = self.cur;
-        eval(&inputs, &self.state, &mut self.evals[cur]);
-        match p.integrator {
-            Integrator::Heun => {
-                inputs.v_air_mps = d.conv.air_speed_mps(k1.speed_mps, k1.yaw_rad);
-                inputs.h_out = self.h_cache.get(&d.conv, inputs.v_air_mps);
-                inputs.k = k1;
-                let [first, second] = &mut self.evals;
-                let (e1, e2) = if cur == 0 {
-                    (first, second)
-                } else {
-                    (second, first)
-                };
-                let mut pred = self.state;
-                for (x, r) in pred.x.iter_mut().zip(&e1.rates) {
-                    *x += r * dt;
-                }
-                eval(&inputs, &pred, e2);
-                self.have_prev = false;
-                (0.5, 0.5)
-            }
-            Integrator::Ab2 => {
-                // Adams–Bashforth 2 on the last step's fluxes; Euler on the first step, after
-                // a setting changed, and when dt changed.
-                let use_prev = self.have_prev && self.prev_dt == dt;
-                self.have_prev = true;
-                self.prev_dt = dt;
-                if use_prev { (1.5, -0.5) } else { (1.0, 0.0) }
-            }
-        }
-    }
+/// One evaluation at continuous state `x` with the model's discrete parts `st` (gear,
+/// attitude), its sun `memo` and convection memo `hc`, into `dst`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn evaluate_with(
+    p: &ModelParams,
+    d: &Derived,
+    st: &State,
+    memo: &Option<(f64, Solar)>,
+    hc: &mut HCache,
+    x: &[f64; NX],
+    k: &Kinematics,
+    frozen: Option<(control::Commands, f64)>,
+    dst: &mut Eval,
+) {
+    let Some((_, sol)) = memo else {
+        unreachable!("refresh_solar fills the memo")
+    };
+    let v = d.conv.air_speed_mps(k.speed_mps, k.yaw_rad);
+    let h_out = hc.get(&d.conv, v);
+    let inputs = Inputs {
+        p,
+        d,
+        k,
+        ideal: p.control.mode == ControlMode::Ideal,
+        sol,
+        h_out,
+        v_air_mps: v,
+        frozen,
+    };
+    let s = State { x: *x, ..*st };
+    eval(&inputs, &s, dst);
 }

@@ -1,0 +1,370 @@
+//! The solver: a stiff-stable, error-controlled Rosenbrock–W method (ROS2 of Verwer, Spee,
+//! Blom & Hundsdorfer 1999, SIAM J. Sci. Comput. 20(4)) for the model in the form
+//! `M ẋ = f(x)`, where `M` holds the walls' heat capacities (a wall without capacity is
+//! quasi-steady: its row is an algebraic balance) and 1 elsewhere.
+//!
+//! One step of size τ, with `W = M − γ τ J` and γ = 1 + 1/√2:
+//! `W k₁ = f(xₙ)`, `W k₂ = f(xₙ + τ k₁) − 2 M k₁`, `xₙ₊₁ = xₙ + τ (3/2 k₁ + 1/2 k₂)`.
+//! It is second order for any `J` (a W-method), L-stable with the exact one, and
+//! `τ (k₁ + k₂)/2` is the difference to the embedded linearly implicit Euler step: the
+//! local error estimate. `J` is the dense finite-difference Jacobian of the states every
+//! other state may depend on (`state::N_MAIN`), kept while steps succeed; the walls' solar
+//! parts (which nothing depends on) are solved as exact 2 × 2 blocks.
+//!
+//! The integrated flows are the same method's quadrature of `F(x)` with `∂F/∂x` from the
+//! same differences, so that whatever is conserved by each evaluation (energy, water, CO₂:
+//! the stores gain what crosses the boundary) is conserved by the step to round-off.
+
+use super::flows::NF;
+use super::state::{N_MAIN, N_SOL, NX, SCALE, T_SOL};
+use crate::physics::surface::N_SURF;
+use nalgebra::{SMatrix, SVector};
+
+/// γ of ROS2 (L-stable).
+pub const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+
+type Mat = SMatrix<f64, N_MAIN, N_MAIN>;
+type Vect = SVector<f64, N_MAIN>;
+
+/// The solver's work over a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SolverStats {
+    /// Steps accepted, and rejected (error above the tolerance: retried smaller).
+    pub steps: u64,
+    pub rejected: u64,
+    /// Jacobians formed (each `N_MAIN` evaluations) and `W` factorised.
+    pub jacobians: u64,
+    pub factorisations: u64,
+}
+
+/// The solar parts' 2 × 2 blocks at one evaluation: per surface, the inner and outer node's
+/// capacities and the conductances of their equations (`WallFlux::g_*`), W/K.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolarBlocks {
+    pub c_in_j_k: [f64; N_SURF],
+    pub c_out_j_k: [f64; N_SURF],
+    pub g_ii: [f64; N_SURF],
+    pub g_oo: [f64; N_SURF],
+    pub g_w: [f64; N_SURF],
+}
+
+impl SolarBlocks {
+    /// Solve `(M − c J) k = r` for every solar part (`c = γ τ`), in place.
+    #[inline(always)]
+    fn solve(&self, c: f64, r: &mut [f64]) {
+        for comp in r.chunks_exact_mut(2 * N_SURF) {
+            let (r_in, r_out) = comp.split_at_mut(N_SURF);
+            for i in 0..N_SURF {
+                // J = [[−g_ii, g_w], [g_w, −g_oo]] on (θ_in, θ_out).
+                let a = self.c_in_j_k[i] + c * self.g_ii[i];
+                let b = -c * self.g_w[i];
+                let d = self.c_out_j_k[i] + c * self.g_oo[i];
+                let det = a * d - b * b;
+                let (x, y) = (r_in[i], r_out[i]);
+                r_in[i] = (d * x - b * y) / det;
+                r_out[i] = (a * y - b * x) / det;
+            }
+        }
+    }
+
+    /// `M k` for the solar parts, in place.
+    #[inline(always)]
+    fn mass_times(&self, k: &mut [f64]) {
+        for comp in k.chunks_exact_mut(2 * N_SURF) {
+            let (k_in, k_out) = comp.split_at_mut(N_SURF);
+            for i in 0..N_SURF {
+                k_in[i] *= self.c_in_j_k[i];
+                k_out[i] *= self.c_out_j_k[i];
+            }
+        }
+    }
+}
+
+/// One evaluation as the solver sees it: the right-hand side `f` (M-form: heat for the
+/// walls, rates elsewhere), the flows, and the solar blocks.
+#[derive(Debug, Clone, Copy)]
+pub struct Rhs {
+    pub f: [f64; NX],
+    pub flows: [f64; NF],
+    pub blocks: SolarBlocks,
+}
+
+impl Rhs {
+    #[inline(always)]
+    pub(super) fn of(e: &super::balance::Eval) -> Rhs {
+        Rhs {
+            f: e.rates,
+            flows: e.out.flows.to_array(),
+            blocks: e.blocks,
+        }
+    }
+}
+
+/// Where the solver evaluates: at a step's start, at its end (stage 2), or near the start
+/// for the Jacobian (the controller's commands held at the start's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    End,
+    Jacobian,
+}
+
+/// What a step did.
+pub struct Step {
+    /// The new state's continuous part.
+    pub x: [f64; NX],
+    /// The flows integrated over the step.
+    pub flows: [f64; NF],
+}
+
+/// The solver's memory between steps: the Jacobian and the factorised `W`, the next step's
+/// size, and its work so far.
+#[derive(Debug, Clone)]
+pub struct Ros2 {
+    /// Tolerance on the local error per step, in units of `state::SCALE` (1 K, 1 kJ/kg …).
+    pub tol: f64,
+    jac: Box<Mat>,
+    jac_flows: Box<SMatrix<f64, NF, N_MAIN>>,
+    /// Whether `jac` is current, and the simulated time since it was formed, s.
+    jac_ok: bool,
+    jac_age_s: f64,
+    /// `W` factorised for a step `lu_tau` (NaN: none).
+    lu: Option<Box<nalgebra::LU<f64, nalgebra::Const<N_MAIN>, nalgebra::Const<N_MAIN>>>>,
+    lu_tau: f64,
+    /// The step the error estimate suggests next, s.
+    pub tau_next: f64,
+    /// Whether the last attempt was rejected.
+    rejected_last: bool,
+    pub stats: SolverStats,
+}
+
+/// A Jacobian older than this is formed again (the convection and long-wave coefficients
+/// move with speed and temperature), simulated s.
+const JAC_MAX_AGE_S: f64 = 30.0;
+/// The shortest step: below it a step is taken whatever its error (at a discontinuity of
+/// the right-hand side: a switch of the compressor, a bound of the controller), s.
+pub const TAU_MIN_S: f64 = 1e-4;
+
+impl Ros2 {
+    pub fn new(tol: f64) -> Ros2 {
+        Ros2 {
+            tol,
+            jac: Box::new(Mat::zeros()),
+            jac_flows: Box::new(SMatrix::zeros()),
+            jac_ok: false,
+            jac_age_s: 0.0,
+            lu: None,
+            lu_tau: f64::NAN,
+            tau_next: f64::INFINITY,
+            rejected_last: false,
+            stats: SolverStats::default(),
+        }
+    }
+
+    /// The model changed (a setting, the weather): form the Jacobian again before the next
+    /// step.
+    pub fn invalidate(&mut self) {
+        self.jac_ok = false;
+    }
+
+    /// Take one step of at most `tau` from `x` (its evaluation `r1`, with mass diagonal `m`),
+    /// evaluating with `eval` (the state, and whether at the step's end). Returns the step
+    /// and the size taken, or `None` with the size to retry.
+    #[allow(clippy::too_many_arguments)]
+    pub fn try_step(
+        &mut self,
+        x: &[f64; NX],
+        m: &[f64; N_MAIN],
+        r1: &Rhs,
+        tau: f64,
+        eval: &mut impl FnMut(&[f64; NX], Stage) -> Rhs,
+    ) -> Result<Step, f64> {
+        if !self.jac_ok || self.jac_age_s > JAC_MAX_AGE_S {
+            self.jacobian(x, r1, eval);
+        }
+        if self.lu.is_none() || self.lu_tau != tau {
+            let mut w = -(GAMMA * tau) * *self.jac;
+            for (i, mi) in m.iter().enumerate() {
+                w[(i, i)] += mi;
+            }
+            self.lu = Some(Box::new(w.lu()));
+            self.lu_tau = tau;
+            self.stats.factorisations += 1;
+        }
+        let lu = self.lu.as_ref().expect("factorised above");
+        let c = GAMMA * tau;
+        // Stage 1.
+        let mut k1 = r1.f;
+        solve(lu, &mut k1);
+        r1.blocks.solve(c, &mut k1[T_SOL..]);
+        // Stage 2 at the Euler prediction of the end.
+        let mut x2 = *x;
+        for (a, k) in x2.iter_mut().zip(&k1) {
+            *a += tau * k;
+        }
+        let r2 = eval(&x2, Stage::End);
+        let mut k2 = r2.f;
+        let mut mk1 = k1;
+        for (v, mi) in mk1[..N_MAIN].iter_mut().zip(m) {
+            *v *= mi;
+        }
+        r1.blocks.mass_times(&mut mk1[T_SOL..]);
+        for (a, b) in k2.iter_mut().zip(&mk1) {
+            *a -= 2.0 * b;
+        }
+        solve(lu, &mut k2);
+        r1.blocks.solve(c, &mut k2[T_SOL..]);
+        // The error against the embedded Euler step, in tolerance units.
+        let mut err: f64 = 0.0;
+        for i in 0..NX {
+            let e = 0.5 * tau * (k1[i] + k2[i]);
+            err = err.max(e.abs() / SCALE[i]);
+        }
+        // A stage that left the model's domain (the Euler prediction of a too-long step):
+        // retried shorter, never taken.
+        if !k1.iter().chain(&k2).all(|v| v.is_finite()) {
+            err = f64::INFINITY;
+        }
+        // The next step from the error (order 2: the square root), bounded.
+        let fac = if err > 0.0 {
+            (0.9 / err.sqrt()).clamp(0.2, 4.0)
+        } else {
+            4.0
+        };
+        let too_large = err.is_nan() || err > 1.0;
+        if too_large && tau > TAU_MIN_S {
+            self.stats.rejected += 1;
+            // Twice in a row, a stale Jacobian may be why: form it again (once is usually
+            // the forcing of the cycle, which a smaller step resolves).
+            if self.rejected_last && self.jac_age_s > 0.0 {
+                self.jac_ok = false;
+            }
+            self.rejected_last = true;
+            let retry = if err.is_finite() {
+                tau * fac
+            } else {
+                0.25 * tau
+            };
+            return Err(retry.max(TAU_MIN_S));
+        }
+        self.stats.steps += 1;
+        self.rejected_last = false;
+        self.jac_age_s += tau;
+        self.tau_next = tau * fac;
+        let mut out = *x;
+        for i in 0..NX {
+            out[i] += tau * (1.5 * k1[i] + 0.5 * k2[i]);
+        }
+        // The flows: F's stages with the same W, `k_F = F + γτ J_F k` (no solve).
+        let jf = &*self.jac_flows;
+        let (k1v, k2v) = (
+            Vect::from_column_slice(&k1[..N_MAIN]),
+            Vect::from_column_slice(&k2[..N_MAIN]),
+        );
+        let d1 = jf * k1v;
+        let d2 = jf * k2v;
+        let mut flows = [0.0; NF];
+        for j in 0..NF {
+            let kf1 = r1.flows[j] + c * d1[j];
+            let kf2 = r2.flows[j] - 2.0 * kf1 + c * d2[j];
+            flows[j] = tau * (1.5 * kf1 + 0.5 * kf2);
+        }
+        Ok(Step { x: out, flows })
+    }
+
+    /// The Jacobian of `f` and of the flows over the main states by forward differences
+    /// from `r1` at `x`.
+    fn jacobian(
+        &mut self,
+        x: &[f64; NX],
+        r1: &Rhs,
+        eval: &mut impl FnMut(&[f64; NX], Stage) -> Rhs,
+    ) {
+        for j in 0..N_MAIN {
+            let delta = 1e-7 * x[j].abs().max(SCALE[j]);
+            let mut xp = *x;
+            xp[j] += delta;
+            let delta = xp[j] - x[j];
+            let rp = eval(&xp, Stage::Jacobian);
+            for i in 0..N_MAIN {
+                self.jac[(i, j)] = (rp.f[i] - r1.f[i]) / delta;
+            }
+            for i in 0..NF {
+                self.jac_flows[(i, j)] = (rp.flows[i] - r1.flows[i]) / delta;
+            }
+        }
+        self.jac_ok = true;
+        self.jac_age_s = 0.0;
+        self.lu = None;
+        self.stats.jacobians += 1;
+    }
+}
+
+/// The rates `M⁻¹ f` (explicit methods need them; a wall without capacity has none).
+#[inline(always)]
+fn rates(f: &[f64; NX], m: &[f64; N_MAIN], b: &SolarBlocks) -> [f64; NX] {
+    let mut r = *f;
+    for (v, mi) in r[..N_MAIN].iter_mut().zip(m) {
+        *v /= mi;
+    }
+    for comp in r[T_SOL..].chunks_exact_mut(2 * N_SURF) {
+        let (r_in, r_out) = comp.split_at_mut(N_SURF);
+        for i in 0..N_SURF {
+            r_in[i] /= b.c_in_j_k[i];
+            r_out[i] /= b.c_out_j_k[i];
+        }
+    }
+    r
+}
+
+/// One step of the classical explicit Runge–Kutta 4 (the oracle of `Integrator::Rk4`): the
+/// four evaluations weighted 1/6, 1/3, 1/3, 1/6, the flows with the same weights (each
+/// evaluation conserves, so the step does). `km`, `kb`: the kinematics at the middle and
+/// the end.
+pub fn rk4<K>(
+    x: &[f64; NX],
+    m: &[f64; N_MAIN],
+    r1: &Rhs,
+    tau: f64,
+    km: &K,
+    kb: &K,
+    eval: &mut impl FnMut(&[f64; NX], &K) -> Rhs,
+) -> Step {
+    let at = |x: &[f64; NX], r: &[f64; NX], h: f64| {
+        let mut y = *x;
+        for (a, b) in y.iter_mut().zip(r) {
+            *a += h * b;
+        }
+        y
+    };
+    let d1 = rates(&r1.f, m, &r1.blocks);
+    let r2 = eval(&at(x, &d1, 0.5 * tau), km);
+    let d2 = rates(&r2.f, m, &r2.blocks);
+    let r3 = eval(&at(x, &d2, 0.5 * tau), km);
+    let d3 = rates(&r3.f, m, &r3.blocks);
+    let r4 = eval(&at(x, &d3, tau), kb);
+    let d4 = rates(&r4.f, m, &r4.blocks);
+    let w = tau / 6.0;
+    let mut out = *x;
+    for i in 0..NX {
+        out[i] += w * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
+    }
+    let flows: [f64; NF] = std::array::from_fn(|j| {
+        w * (r1.flows[j] + 2.0 * r2.flows[j] + 2.0 * r3.flows[j] + r4.flows[j])
+    });
+    Step { x: out, flows }
+}
+
+/// Solve the main block of `r` with the factorised `W`, in place.
+#[inline(always)]
+fn solve(
+    lu: &nalgebra::LU<f64, nalgebra::Const<N_MAIN>, nalgebra::Const<N_MAIN>>,
+    r: &mut [f64; NX],
+) {
+    let mut v = Vect::from_column_slice(&r[..N_MAIN]);
+    if !lu.solve_mut(&mut v) {
+        v.fill(f64::NAN);
+    }
+    r[..N_MAIN].copy_from_slice(v.as_slice());
+}
+
+const _: () = assert!(T_SOL + N_SOL == NX && T_SOL == N_MAIN);
