@@ -224,6 +224,7 @@ impl Ros2 {
         if !k1.iter().chain(&k2).all(|v| v.is_finite()) {
             err = f64::INFINITY;
         }
+        let err = err / self.tol;
         // The next step from the error (order 2: the square root), bounded.
         let fac = if err > 0.0 {
             (0.9 / err.sqrt()).clamp(0.2, 4.0)
