@@ -16,7 +16,9 @@
 //! `play`, `compare` (one Run per variant), `sweep` (one per job, from built parameters),
 //! `validate` and `procedure` drive a Run; so can a library user (an FMU, a Python module):
 //! [`Plan::new`] takes an in-memory [`Config`] and [`Cycle`], touches no file or terminal,
-//! prints nothing and keeps no process-global state. A signal stops a run through the flag
+//! prints nothing and keeps no process-global state. A run driven from outside (the FMU:
+//! an importer's speed, road and sky in place of a cycle's samples) is planned with
+//! [`Plan::given`] and stepped with [`Run::advance_given`]. A signal stops a run through the flag
 //! given to [`Run::start_with`] (polled every 64 steps); [`Run::start`] takes none.
 //!
 //! Step time has one definition, [`step_time`]: the start of step `n` is `n · dt`, rounded to
@@ -25,7 +27,7 @@
 use crate::check::shown;
 use crate::config::{Config, ConfigBuilder};
 use crate::cycle::{self, Cycle};
-use crate::engine::{Engine, Signals, Summary};
+use crate::engine::{Engine, Given, Signals, Summary};
 use crate::mirror::{Mirror, Mode, RerunParams};
 use crate::output::csv::{CsvWriter, RowClock};
 use crate::output::summary::Ending;
@@ -258,6 +260,14 @@ impl Plan {
             progress: false,
             speak: false,
         }
+    }
+
+    /// A run of `cfg` driven from outside ([`Run::advance_given`]): no cycle file, the
+    /// engine's cycle a standstill as long as the longest run ([`MAX_RUN_S`]), which the
+    /// given kinematics replace from the first step on; no script, no outputs, silent.
+    pub fn given(cfg: Config) -> Plan {
+        let standstill = Cycle::new("given inputs", vec![0.0, MAX_RUN_S], vec![0.0, 0.0]);
+        Plan::new(cfg, standstill)
     }
 
     /// Read and check everything `opts` names: the flags given as numbers, the config (files,
@@ -521,6 +531,12 @@ impl<'o> Run<'o> {
             && self.until_steps.is_none_or(|u| self.engine.steps() < u)
     }
 
+    /// Why the run failed, when it did ([`State::Failed`]): the message [`finish`](Self::finish)
+    /// returns.
+    pub fn error(&self) -> Option<&str> {
+        self.failure.as_deref().or(self.engine.error())
+    }
+
     /// Where the run stands.
     pub fn state(&self) -> State {
         if self.failure.is_some() || self.engine.error().is_some() {
@@ -542,6 +558,54 @@ impl<'o> Run<'o> {
         // The first step whose start is at or after t_s (saturating: INFINITY is the end).
         let target = (t_s / dt - 1e-9).ceil().max(0.0) as u64;
         self.run_to_step(target)
+    }
+
+    /// Advance `dt_s` (any positive length) under kinematics given from outside instead of
+    /// the cycle's samples (an FMU importer's inputs over one communication step; settings
+    /// change between such steps through [`apply`](Self::apply)): the engine's
+    /// [`Engine::advance_given`], in pieces of at most `sim.dt_s`, then what follows a block
+    /// of cycle steps — the mirror's frame and events, a row for the CSV and the observer
+    /// when one is due, the stop flag. A script's events are not applied (the importer sets
+    /// the settings); the run ends on an error or the stop flag, not at a cycle's end.
+    pub fn advance_given(&mut self, dt_s: f64, g: &Given) -> State {
+        if self.failure.is_some() || self.interrupted {
+            return self.state();
+        }
+        // The start's row before the first step, then the row due at each step's end.
+        self.given_row();
+        if self.failure.is_some() {
+            return self.state();
+        }
+        if let Err(e) = self.engine.advance_given(dt_s, g) {
+            self.failure = Some(e);
+            return self.state();
+        }
+        if let Some(m) = self.mirror.as_mut() {
+            m.after_step(&self.engine);
+            for e in self.engine.new_events(&mut self.logged) {
+                m.event(e.t_s, e.text());
+            }
+        }
+        self.given_row();
+        self.block_end();
+        self.state()
+    }
+
+    /// The row of the instant reached under given kinematics, when one is due.
+    fn given_row(&mut self) {
+        if !((self.csv.is_some() || self.observe.is_some()) && self.rows.take(self.time_s())) {
+            return;
+        }
+        let s = self.engine.signals();
+        if let Some(f) = self.observe.as_mut() {
+            f(&s);
+        }
+        if let Some(w) = self.csv.as_mut()
+            && let Err(e) = w.write(&s)
+        {
+            let rows = w.rows_written();
+            self.failure = Some(self.io_err(e, rows));
+        }
     }
 
     /// One step (with what falls due at it), for a consumer that watches every step.
@@ -895,6 +959,66 @@ mod tests {
                 rows.take(t);
             }
         }
+    }
+
+    /// A run driven from outside goes as the cycle run of the same drive: a steady 15 m/s
+    /// cruise given in 0.5 s pieces ends, after 60 s, within the solver's stated accuracy
+    /// (docs/model.md, "Solver": 0.05 K) of the cabin air of that cruise as a cycle, at
+    /// 15 m/s × 60 s = 900 m, with one observed row per second from the start (61 rows),
+    /// each at its second.
+    #[test]
+    fn a_given_run_goes_as_the_cycle_of_the_same_drive() {
+        let cfg = Config::default();
+        let cycle = Cycle::new("steady", vec![0.0, 60.0], vec![15.0, 15.0]);
+        let mut by_cycle = Run::start(Plan::new(cfg.clone(), cycle)).unwrap();
+        assert_eq!(by_cycle.run_until(f64::INFINITY), State::Done);
+        let want = by_cycle.finish().unwrap().summary;
+        let mut times = Vec::new();
+        let mut observe = |s: &Signals| times.push(s.time_s);
+        let mut run =
+            Run::start_with(Plan::given(cfg.clone()), &NEVER, Some(&mut observe)).unwrap();
+        let g = Given {
+            speed_mps: 15.0,
+            speed_end_mps: 15.0,
+            accel_mps2: 0.0,
+            grade: 0.0,
+            yaw_rad: cfg.route.heading_deg.to_radians(),
+        };
+        for _ in 0..120 {
+            assert_eq!(run.advance_given(0.5, &g), State::Running);
+        }
+        assert!((run.time_s() - 60.0).abs() < 1e-9, "{}", run.time_s());
+        let got = run.finish().unwrap().summary;
+        assert!(
+            (got.t_cabin_final_c - want.t_cabin_final_c).abs() < 0.05,
+            "{} against {}",
+            got.t_cabin_final_c,
+            want.t_cabin_final_c
+        );
+        assert!((got.distance_m - 900.0).abs() < 1e-6, "{}", got.distance_m);
+        assert_eq!(times.len(), 61);
+        for (i, t) in times.iter().enumerate() {
+            assert!((t - i as f64).abs() < 1e-9, "row {i} at {t}");
+        }
+    }
+
+    /// A given step that is not a positive length fails the run with the reason, and the
+    /// run takes no step after it.
+    #[test]
+    fn a_given_run_fails_on_a_step_of_no_length() {
+        let mut run = Run::start(Plan::given(Config::default())).unwrap();
+        assert_eq!(
+            run.advance_given(f64::NAN, &Given::default()),
+            State::Failed
+        );
+        assert!(
+            run.error().unwrap().contains("positive"),
+            "{:?}",
+            run.error()
+        );
+        assert_eq!(run.advance_given(1.0, &Given::default()), State::Failed);
+        assert_eq!(run.time_s(), 0.0);
+        assert!(run.finish().is_err());
     }
 
     /// Stepping to a time in pieces ends where one call does, at the first step starting at

@@ -1,6 +1,6 @@
 //! cabin as an FMI 3.0 co-simulation FMU: the C interface of the standard's `fmi3Functions.h`
-//! over cabin's own [`Engine`] (the code `cabin play` runs), fed by the importer's inputs
-//! through [`Engine::advance_given`] instead of a cycle file. Written by hand over the
+//! over cabin's own [`Run`] (the loop `cabin play` steps), planned with [`Plan::given`] and
+//! fed by the importer's inputs through [`Run::advance_given`] instead of a cycle file. Written by hand over the
 //! header's signatures: docs/fmu.md says why no crate fits.
 //!
 //! Every call checks its instance and arguments; a bad value (a NaN input, a parameter out of
@@ -11,8 +11,8 @@
 pub mod vars;
 
 use cabin::config::Config;
-use cabin::cycle::Cycle;
 use cabin::engine::{Engine, Given, Signals};
+use cabin::run::{Plan, Run, State};
 use cabin::settings::Setting;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -38,10 +38,6 @@ enum Phase {
     Failed,
 }
 
-/// The run's length the engine is built for, s: beyond any communication the importer asks
-/// for (the engine's cycle is only a standstill placeholder; the inputs drive it).
-const HORIZON_S: f64 = 1e9;
-
 /// One FMU instance.
 pub struct Instance {
     name: String,
@@ -55,7 +51,8 @@ pub struct Instance {
     /// whether the importer set it (an input it never set leaves the config's value).
     inputs: [f64; Input::ALL.len()],
     set_by_importer: [bool; Input::ALL.len()],
-    engine: Option<Engine>,
+    /// The run, from `fmi3EnterInitializationMode` on.
+    run: Option<Run<'static>>,
     signals: Signals,
     /// The speed at the last communication point and the step since, for the acceleration
     /// when the importer gives none (m/s, s).
@@ -89,7 +86,7 @@ impl Instance {
             start_s: 0.0,
             inputs,
             set_by_importer: [false; Input::ALL.len()],
-            engine: None,
+            run: None,
             signals: Signals::default(),
             last_speed: None,
         }
@@ -134,7 +131,12 @@ impl Instance {
         cabin::run::build_config(&files, &sets).map_err(|e| format!("parameter set/config: {e}"))
     }
 
-    /// Build the engine on the parameters, then apply the inputs the importer set so far.
+    /// The engine of the run, once it exists.
+    fn engine(&self) -> Option<&Engine> {
+        self.run.as_ref().map(Run::engine)
+    }
+
+    /// Start the run on the parameters, then apply the inputs the importer set so far.
     fn start(&mut self) -> Result<(), String> {
         let cfg = self.build_config()?;
         for i in Input::ALL {
@@ -142,8 +144,7 @@ impl Instance {
                 self.inputs[i as usize] = input_of_config(i, &cfg);
             }
         }
-        let standstill = Cycle::new("fmu inputs", vec![0.0, HORIZON_S], vec![0.0, 0.0]);
-        self.engine = Some(Engine::new(cfg, standstill)?);
+        self.run = Some(Run::start(Plan::given(cfg))?);
         for i in Input::ALL {
             if self.set_by_importer[i as usize] {
                 self.apply(i, self.inputs[i as usize])?;
@@ -154,7 +155,7 @@ impl Instance {
     }
 
     fn refresh(&mut self) {
-        if let Some(e) = &self.engine {
+        if let Some(e) = self.engine() {
             self.signals = e.signals();
         }
     }
@@ -185,7 +186,7 @@ impl Instance {
         }
     }
 
-    /// Set an input: checked here, applied to the engine (a setting between steps) once it
+    /// Set an input: checked here, applied to the run (a setting between steps) once it
     /// exists.
     fn set_input(&mut self, i: Input, v: f64) -> Result<(), String> {
         let (_, name, unit, range, _) = i.info();
@@ -201,7 +202,7 @@ impl Instance {
         {
             return Err(format!("input {name} = {v}: allowed {lo} to {hi} {unit}"));
         }
-        if self.engine.is_some() {
+        if self.run.is_some() {
             self.apply(i, v)?;
         }
         self.inputs[i as usize] = v;
@@ -209,9 +210,9 @@ impl Instance {
         Ok(())
     }
 
-    /// An input as an engine setting (the kinematic ones are read at each step).
+    /// An input as a setting of the run (the kinematic ones are read at each step).
     fn apply(&mut self, i: Input, v: f64) -> Result<(), String> {
-        let Some(engine) = self.engine.as_mut() else {
+        let Some(run) = self.run.as_mut() else {
             return Ok(());
         };
         let setting = match i {
@@ -231,11 +232,10 @@ impl Instance {
         };
         // Unchanged settings are not applied again (each one re-derives the model's constants
         // and its Jacobian).
-        if Setting::current(engine.params()).contains(&setting) {
+        if Setting::current(run.engine().params()).contains(&setting) {
             return Ok(());
         }
-        engine
-            .apply(&setting)
+        run.apply(&setting)
             .map_err(|e| format!("input {}: {e}", i.info().1))
     }
 
@@ -249,17 +249,20 @@ impl Instance {
             ));
         }
         let given = self.given(h);
-        let engine = self
-            .engine
+        let run = self
+            .run
             .as_mut()
             .ok_or("fmi3DoStep before initialization")?;
-        let now = self.start_s + engine.time_s();
+        let now = self.start_s + run.time_s();
         if !t.is_finite() || (t - now).abs() > 1e-6 * now.abs().max(1.0) {
             return Err(format!(
                 "fmi3DoStep at t = {t} s, but the FMU is at t = {now} s"
             ));
         }
-        let r = engine.advance_given(h, &given);
+        let r = match run.advance_given(h, &given) {
+            State::Failed => Err(run.error().unwrap_or("the run failed").to_string()),
+            _ => Ok(()),
+        };
         self.last_speed = Some((given.speed_mps, h));
         self.refresh();
         r
@@ -267,7 +270,7 @@ impl Instance {
 
     fn get_f64(&self, vr: u32) -> Result<f64, String> {
         if vr == vars::VR_TIME {
-            return Ok(self.start_s + self.engine.as_ref().map_or(0.0, Engine::time_s));
+            return Ok(self.start_s + self.engine().map_or(0.0, Engine::time_s));
         }
         if let Some(i) = Input::from_vr(vr)
             && i.info().0 == Ty::Float64
@@ -275,7 +278,7 @@ impl Instance {
             return Ok(self.inputs[i as usize]);
         }
         match output(vr) {
-            Some(o) if !o.is_bool() => match &self.engine {
+            Some(o) if !o.is_bool() => match self.engine() {
                 Some(e) => Ok(o.value(&self.signals, e)),
                 None => Err(format!(
                     "output {} read before fmi3EnterInitializationMode",
@@ -292,7 +295,7 @@ impl Instance {
         {
             return Ok(self.inputs[i as usize] != 0.0);
         }
-        match (output(vr), &self.engine) {
+        match (output(vr), self.engine()) {
             (Some(o), Some(e)) if o.is_bool() => Ok(o.value(&self.signals, e) != 0.0),
             (Some(o), None) if o.is_bool() => Err(format!(
                 "output {} read before fmi3EnterInitializationMode",
@@ -518,7 +521,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 }
 
 /// # Safety
-/// FMI 3.0 `fmi3EnterInitializationMode`: the engine is built here, on the parameters.
+/// FMI 3.0 `fmi3EnterInitializationMode`: the run starts here, on the parameters.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterInitializationMode(
     instance: *mut c_void,
@@ -619,7 +622,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     unsafe {
         with(instance, |inst| {
             let r = inst.do_step(current_communication_point, communication_step_size);
-            let now = inst.start_s + inst.engine.as_ref().map_or(0.0, Engine::time_s);
+            let now = inst.start_s + inst.engine().map_or(0.0, Engine::time_s);
             for (p, v) in [
                 (event_handling_needed, false),
                 (early_return, false),
@@ -632,7 +635,12 @@ pub unsafe extern "C" fn fmi3DoStep(
             if !last_successful_time.is_null() {
                 *last_successful_time = now;
             }
-            if r.is_err() && inst.engine.as_ref().is_some_and(|e| e.error().is_some()) {
+            if r.is_err()
+                && inst
+                    .run
+                    .as_ref()
+                    .is_some_and(|r| r.state() == State::Failed)
+            {
                 inst.phase = Phase::Failed;
             }
             inst.result(r)
