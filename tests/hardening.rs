@@ -471,3 +471,88 @@ fn names_cannot_forge_the_report() {
         }
     }
 }
+
+/// Item 8: a cycle file whose name opens with a quote and holds a line end (`"q⏎x.csv`) is
+/// one quoted field in the sweep's CSV, written as RFC 4180 §2 rules 6–7 say (`"""q⏎x.csv"`:
+/// enclosed in quotes, its quote doubled), and the sweep still resumes its own file (a run
+/// cut mid-row is redone, the whole one kept) and merges it.
+#[test]
+fn names_cannot_forge_the_sweep_csv() {
+    let d = tmp("forge-csv");
+    let name = "\"q\nx.csv";
+    fs::write(d.join(name), "time_s,speed_mps\n0,0\n10,5\n20,0\n").unwrap();
+    let args = [
+        "sweep",
+        "--cycle",
+        name,
+        "--grid",
+        "hvac.ac=true,false",
+        "--jobs",
+        "1",
+        "--out",
+        "s.csv",
+        "-q",
+    ];
+    let o = cabin(&d, &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let full = fs::read_to_string(d.join("s.csv")).unwrap();
+    let quoted = "\"\"\"q\nx.csv\"";
+    assert!(full.contains(&format!("\n1,{quoted},,true,")), "{full}");
+    assert!(full.contains(&format!("\n2,{quoted},,false,")), "{full}");
+    // Killed while writing run 2's row: the row is cut after its quoted line end.
+    let cut = full.find("\n2,").unwrap() + 8;
+    fs::write(d.join("s.csv"), &full[..cut]).unwrap();
+    let o = cabin(&d, &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let resumed = fs::read_to_string(d.join("s.csv")).unwrap();
+    assert!(resumed.ends_with('\n'));
+    // Run 1 kept (its bytes as written), run 2 redone once: same rows but wall_s.
+    assert_eq!(resumed[..cut - 8], full[..cut - 8]);
+    assert_eq!(resumed.matches(&format!("\n2,{quoted},,false,")).count(), 1);
+    assert_eq!(resumed.lines().count(), full.lines().count());
+    let o = cabin(&d, &["sweep", "merge", "s.csv", "--out", "m.csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("merged 2 runs"), "{}", stderr(&o));
+}
+
+/// Item 8: `rerun.mode = "save=../x.rrd"` in a config cannot write outside the output
+/// folder: play, compare and sweep refuse it by name before writing anything.
+#[test]
+fn a_config_recording_cannot_leave_the_output_folder() {
+    let d = tmp("rerun-escape");
+    fs::create_dir_all(d.join("in")).unwrap();
+    fs::write(d.join("in/c.toml"), "[rerun]\nmode = \"save=../x.rrd\"\n").unwrap();
+    let cases: [&[&str]; 4] = [
+        &["play", "--cycle", "udds", "--config", "c.toml", "-q"],
+        &[
+            "play",
+            "--cycle",
+            "udds",
+            "--set",
+            "rerun.mode=\"save=/tmp/x.rrd\"",
+            "-q",
+        ],
+        &[
+            "compare", "--cycle", "udds", "--config", "c.toml", "--a", "", "--b", "", "--out",
+            "cmp",
+        ],
+        &[
+            "sweep",
+            "--cycle",
+            "udds",
+            "--config",
+            "c.toml",
+            "--grid",
+            "hvac.ac=true,false",
+            "--out",
+            "s.csv",
+            "-q",
+        ],
+    ];
+    for args in cases {
+        let o = cabin(&d.join("in"), args);
+        fails_with(&o, &["rerun.mode = \"save=", "output folder", "no `..`"]);
+        assert_eq!(fs::read_dir(d.join("in")).unwrap().count(), 1, "{args:?}");
+    }
+    assert!(!d.join("x.rrd").exists());
+}

@@ -34,6 +34,40 @@ impl Mode {
     }
 }
 
+/// Where a recording named by `rerun.mode = "save=FILE"` (a config file or `--set`) goes: in
+/// the output folder `dir` (the folder of `--out`, the working directory without one), at
+/// `FILE` taken relative to it. A config may come from anyone, so its name cannot leave that
+/// folder: an absolute path or a `..` is refused, naming what to do instead (`--rerun
+/// save=PATH` on play's command line is taken as the user typed it).
+pub fn save_in(dir: &std::path::Path, file: &std::path::Path) -> Result<PathBuf, String> {
+    use std::path::Component;
+    let escapes = file
+        .components()
+        .any(|c| !matches!(c, Component::Normal(_) | Component::CurDir));
+    if escapes {
+        return Err(format!(
+            "rerun.mode = \"save={}\": a recording named in a config is written in the output \
+             folder ({}), so its name must stay inside it (no `..`, not absolute); give a plain \
+             file name, or `--rerun save=PATH` on play's command line",
+            file.display(),
+            if dir.as_os_str().is_empty() {
+                ".".into()
+            } else {
+                dir.display().to_string()
+            }
+        ));
+    }
+    Ok(dir.join(file))
+}
+
+/// The output folder of an `--out` file: its parent (`""`, the working directory, for a
+/// bare name or none).
+pub fn out_folder(out: Option<&std::path::Path>) -> PathBuf {
+    out.and_then(|p| p.parent())
+        .map(PathBuf::from)
+        .unwrap_or_default()
+}
+
 fn loopback(port: u16) -> SocketAddr {
     SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), port)
 }
@@ -90,6 +124,27 @@ impl FromStr for Mode {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_config_recording_stays_in_the_output_folder() {
+        use std::path::Path;
+        let d = Path::new("out");
+        assert_eq!(
+            save_in(d, Path::new("x.rrd")).unwrap(),
+            Path::new("out/x.rrd")
+        );
+        assert_eq!(
+            save_in(d, Path::new("./r/x.rrd")).unwrap(),
+            Path::new("out/./r/x.rrd")
+        );
+        for bad in ["../x.rrd", "/tmp/x.rrd", "r/../../x.rrd"] {
+            let e = save_in(d, Path::new(bad)).unwrap_err();
+            assert!(e.contains(bad) && e.contains("(out)"), "{e}");
+        }
+        assert_eq!(out_folder(Some(Path::new("a/b.csv"))), Path::new("a"));
+        assert_eq!(out_folder(Some(Path::new("b.csv"))), Path::new(""));
+        assert_eq!(out_folder(None), Path::new(""));
+    }
 
     #[test]
     fn modes_parse_with_loopback_defaults() {

@@ -4,5 +4,6 @@
 pub mod csv;
 pub mod fmt;
 pub mod paths;
+pub mod rfc4180;
 pub mod stdio;
 pub mod summary;

@@ -2,13 +2,14 @@
 //! resuming a shard from its own output, and `cabin sweep merge`.
 //!
 //! Every sweep row ends with three columns: `grid` (a hash of everything that decides the
-//! runs: cycles and their files, climates, `--config` files, `--set`s, the grid and cabin's
-//! version), `runs` (the runs in the whole grid) and `shard` (`I/N`). Merge and resume check
+//! runs: cycles and their files, climates, `--config` files, `--set`s, the grid, cabin's
+//! version and a hash of its code), `runs` (the runs in the whole grid) and `shard` (`I/N`). Merge and resume check
 //! them, so shards of different grids, or of the same grid cut differently, are never mixed.
 
+use crate::output::rfc4180::{self, Records};
 use std::collections::BTreeMap;
 use std::fmt;
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 
 /// The I-th of N slices of a grid, I from 0 (as Kubernetes' `JOB_COMPLETION_INDEX` and a
@@ -113,10 +114,11 @@ pub struct RowId {
     pub shard: Shard,
 }
 
-/// Read a row's run number (first field) and identity (last three); `None` when malformed.
-pub fn row_id(line: &str) -> Option<RowId> {
-    let run = line.split(',').next()?.parse().ok()?;
-    let mut back = line.rsplit(',');
+/// Read a row's run number (first field) and identity (last three) from its fields (an
+/// RFC 4180 record split); `None` when malformed.
+pub fn row_id(fields: &[String]) -> Option<RowId> {
+    let run = fields.first()?.parse().ok()?;
+    let mut back = fields.iter().rev();
     let shard = back.next()?.parse().ok()?;
     let runs = back.next()?.parse().ok()?;
     let grid = back.next()?.to_string();
@@ -128,10 +130,18 @@ pub fn row_id(line: &str) -> Option<RowId> {
     })
 }
 
-/// A header is a sweep's: `run` first and the identity columns last.
-fn is_sweep_header(h: &str) -> bool {
-    let cols: Vec<&str> = h.split(',').collect();
-    cols.len() > 4 && cols[0] == "run" && cols[cols.len() - 3..] == ID_COLUMNS
+/// A record's fields with the identity, when it has the header's `cols` columns.
+fn whole_row(text: &str, cols: usize) -> Option<RowId> {
+    rfc4180::split(text)
+        .filter(|f| f.len() == cols)
+        .and_then(|f| row_id(&f))
+}
+
+/// A header is a sweep's: `run` first and the identity columns last; its column count.
+fn sweep_header(h: &str) -> Option<usize> {
+    let cols = rfc4180::split(h)?;
+    (cols.len() > 4 && cols[0] == "run" && cols[cols.len() - 3..] == ID_COLUMNS)
+        .then_some(cols.len())
 }
 
 /// What an earlier run of the same shard left in its output.
@@ -158,41 +168,31 @@ pub fn resume(p: &Path, grid: &str, runs: usize, shard: Shard) -> Result<Resume,
         return Ok(Resume::default());
     }
     let f = std::fs::File::open(p).map_err(|e| format!("--out {shown}: {e}"))?;
-    let mut r = BufReader::new(f);
     let mut out = Resume::default();
-    let mut line = String::new();
     let mut whole: u64 = 0;
     let mut seen = vec![false; runs.div_ceil(shard.count)];
-    let mut n = 0usize;
     let mut cols = 0;
-    loop {
-        line.clear();
-        let k = r
-            .read_line(&mut line)
-            .map_err(|e| format!("--out {shown}: {e}"))?;
-        if k == 0 {
-            break;
-        }
-        n += 1;
-        if !line.ends_with('\n') {
+    // Records, not lines: a quoted cycle file name may hold a line end (RFC 4180).
+    for rec in Records::new(BufReader::new(f)) {
+        let rec = rec.map_err(|e| format!("--out {shown}: {e}"))?;
+        let n = rec.line;
+        if !rec.whole {
             // Killed mid-row: the row is dropped and its run redone.
             out.dropped_partial = true;
             break;
         }
-        let text = line.trim_end_matches(['\n', '\r']);
+        let text = rec.text.as_str();
         if n == 1 {
-            if !is_sweep_header(text) {
-                return Err(format!(
+            cols = sweep_header(text).ok_or_else(|| {
+                format!(
                     "--out {shown}: is not a cabin sweep output (its header is not \
                      run,…,grid,runs,shard): refusing to overwrite it; remove it or choose \
                      another file"
-                ));
-            }
-            cols = text.split(',').count();
+                )
+            })?;
             out.header = Some(text.to_string());
         } else {
-            let id = row_id(text)
-                .filter(|_| text.split(',').count() == cols)
+            let id = whole_row(text, cols)
                 .ok_or_else(|| format!("--out {shown}:{n}: not a whole sweep row"))?;
             if id.grid != grid || id.runs != runs || id.shard != shard {
                 return Err(format!(
@@ -215,7 +215,7 @@ pub fn resume(p: &Path, grid: &str, runs: usize, shard: Shard) -> Result<Resume,
             seen[slot] = true;
             out.done.push(id.run);
         }
-        whole += k as u64;
+        whole += rec.bytes as u64;
     }
     if out.dropped_partial {
         let f = std::fs::OpenOptions::new()
@@ -252,26 +252,27 @@ pub fn merge(files: &[PathBuf], out: &Path) -> Result<Merged, String> {
     let mut rows: BTreeMap<usize, (String, &Path, usize)> = BTreeMap::new();
     for p in files {
         let shown = p.display();
-        let mut text = String::new();
-        std::fs::File::open(p)
-            .and_then(|mut f| f.read_to_string(&mut text))
-            .map_err(|e| format!("{shown}: {e}"))?;
-        if !text.is_empty() && !text.ends_with('\n') {
-            return Err(format!(
+        let f = std::fs::File::open(p).map_err(|e| format!("{shown}: {e}"))?;
+        let partial = || {
+            format!(
                 "{shown}: the last row is partial (its shard was stopped while writing): \
                  rerun that shard, which resumes and completes it"
-            ));
-        }
-        let mut lines = text.lines().enumerate();
-        let Some((_, h)) = lines.next() else {
-            return Err(format!("{shown}: empty (its shard has not run)"));
+            )
         };
-        if !is_sweep_header(h) {
-            return Err(format!("{shown}: not a cabin sweep output"));
+        // Records, not lines: a quoted cycle file name may hold a line end (RFC 4180).
+        let mut records = Records::new(BufReader::new(f));
+        let h = match records.next() {
+            None => return Err(format!("{shown}: empty (its shard has not run)")),
+            Some(r) => r.map_err(|e| format!("{shown}: {e}"))?,
+        };
+        if !h.whole {
+            return Err(partial());
         }
+        let h = h.text;
+        let cols = sweep_header(&h).ok_or_else(|| format!("{shown}: not a cabin sweep output"))?;
         match &header {
-            None => header = Some((h.to_string(), p)),
-            Some((h0, p0)) if h0 != h => {
+            None => header = Some((h.clone(), p)),
+            Some((h0, p0)) if *h0 != h => {
                 return Err(format!(
                     "{shown}: its columns differ from {}'s: not the same sweep",
                     p0.display()
@@ -279,11 +280,13 @@ pub fn merge(files: &[PathBuf], out: &Path) -> Result<Merged, String> {
             }
             _ => {}
         }
-        let cols = h.split(',').count();
-        for (i, l) in lines {
-            let at = i + 1;
-            let id = row_id(l)
-                .filter(|_| l.split(',').count() == cols)
+        for rec in records {
+            let rec = rec.map_err(|e| format!("{shown}: {e}"))?;
+            if !rec.whole {
+                return Err(partial());
+            }
+            let (at, l) = (rec.line, rec.text);
+            let id = whole_row(&l, cols)
                 .ok_or_else(|| format!("{shown}:{at}: not a whole sweep row"))?;
             match &grid {
                 None => grid = Some((id.grid.clone(), id.runs, id.shard.count)),
@@ -310,7 +313,7 @@ pub fn merge(files: &[PathBuf], out: &Path) -> Result<Merged, String> {
                     q.display()
                 ));
             }
-            rows.insert(id.run, (l.to_string(), p.as_path(), at));
+            rows.insert(id.run, (l, p.as_path(), at));
         }
     }
     let (Some((h, _)), Some((g, runs, count))) = (header, grid) else {
@@ -397,7 +400,8 @@ mod tests {
 
     #[test]
     fn row_ids_read_back() {
-        let id = row_id("12,udds,,1.5,x,abc,40,3/7").unwrap();
+        let f = |s: &str| rfc4180::split(s).unwrap();
+        let id = row_id(&f("12,udds,,1.5,x,abc,40,3/7")).unwrap();
         assert_eq!(
             id,
             RowId {
@@ -407,6 +411,9 @@ mod tests {
                 shard: Shard { index: 3, count: 7 }
             }
         );
-        assert!(row_id("12,udds,abc,40").is_none());
+        assert!(row_id(&f("12,udds,abc,40")).is_none());
+        // A quoted cycle name with commas, quotes and a line end is one field.
+        let id = row_id(&f("5,\"a,\"\"b\"\"\nc.csv\",,abc,40,0/1")).unwrap();
+        assert_eq!((id.run, id.grid.as_str(), id.runs), (5, "abc", 40));
     }
 }

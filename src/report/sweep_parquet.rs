@@ -21,10 +21,7 @@ use parquet::{
 };
 use std::path::{Path, PathBuf};
 #[cfg(feature = "parquet")]
-use std::{
-    io::{BufRead, BufReader},
-    sync::Arc,
-};
+use std::{io::BufReader, sync::Arc};
 
 /// Refuse a Parquet output in a build without the `parquet` feature, before any run.
 pub fn available(p: &Path) -> Result<(), String> {
@@ -112,14 +109,20 @@ fn widen(k: Option<Kind>, v: &str) -> Option<Kind> {
 }
 
 #[cfg(feature = "parquet")]
-/// The journal's lines, numbered from 1, with the file named in errors.
-fn lines(csv: &Path) -> Result<impl Iterator<Item = Result<(usize, String), String>>, String> {
+/// The journal's records (RFC 4180: a quoted field may hold a line end) split into their
+/// fields, each with the line it starts on (from 1), the file named in errors.
+fn lines(csv: &Path) -> Result<impl Iterator<Item = Result<(usize, Vec<String>), String>>, String> {
     let shown = csv.display().to_string();
     let f = std::fs::File::open(csv).map_err(|e| format!("{shown}: {e}"))?;
-    Ok(BufReader::new(f)
-        .lines()
-        .enumerate()
-        .map(move |(i, l)| l.map(|l| (i + 1, l)).map_err(|e| format!("{shown}: {e}"))))
+    Ok(
+        crate::output::rfc4180::Records::new(BufReader::new(f)).map(move |r| {
+            let r = r.map_err(|e| format!("{shown}: {e}"))?;
+            crate::output::rfc4180::split(&r.text)
+                .filter(|_| r.whole)
+                .map(|f| (r.line, f))
+                .ok_or_else(|| format!("{shown}: line {}: not a whole row", r.line))
+        }),
+    )
 }
 
 /// Without the `parquet` feature: refused ([`available`]).
@@ -139,12 +142,11 @@ pub fn csv_to_parquet(csv: &Path, out: &Path) -> Result<usize, String> {
         Some(l) => l?.1,
         None => return Err(format!("{shown}: empty: no header")),
     };
-    let names: Vec<String> = head.split(',').map(str::to_string).collect();
+    let names: Vec<String> = head;
     let mut kinds: Vec<Option<Kind>> = names.iter().map(|n| fixed(n)).collect();
     let mut rows = 0usize;
     for l in it {
-        let (ln, l) = l?;
-        let f: Vec<&str> = l.split(',').collect();
+        let (ln, f) = l?;
         if f.len() != names.len() {
             return Err(format!(
                 "{shown}: line {ln}: {} fields, the header has {} (not a whole row)",
@@ -152,7 +154,7 @@ pub fn csv_to_parquet(csv: &Path, out: &Path) -> Result<usize, String> {
                 names.len()
             ));
         }
-        for (k, v) in kinds.iter_mut().zip(&f) {
+        for (k, v) in kinds.iter_mut().zip(f.iter().map(String::as_str)) {
             if fixed_kind_checked(*k, v).is_none() {
                 *k = widen(*k, v);
             }
@@ -198,7 +200,7 @@ pub fn csv_to_parquet(csv: &Path, out: &Path) -> Result<usize, String> {
         };
     for l in lines(csv)?.skip(1) {
         let (_, l) = l?;
-        for (c, v) in group.iter_mut().zip(l.split(',')) {
+        for (c, v) in group.iter_mut().zip(l.iter().map(String::as_str)) {
             c.push(v);
         }
         written += 1;

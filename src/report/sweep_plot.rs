@@ -2,9 +2,10 @@
 //! energy) against one numeric grid dimension, one line per value of the others chosen (by
 //! default cycle and climate), each point the mean over the runs that share it.
 
+use crate::output::rfc4180::{self, Records};
 use crate::report::svg::{self, Series};
 use std::collections::BTreeMap;
-use std::io::{BufRead, BufReader};
+use std::io::BufReader;
 use std::path::Path;
 
 /// The HVAC's energy: what the compressor, the blower and an electric heater draw, kJ.
@@ -33,12 +34,14 @@ pub fn lines(p: &Path, o: &PlotOptions) -> Result<BTreeMap<String, Vec<(f64, f64
     };
     let shown = p.display();
     let f = std::fs::File::open(p).map_err(|e| format!("{shown}: {e}"))?;
-    let mut rows = BufReader::new(f).lines();
+    // Records, not lines: a quoted cycle file name may hold a line end (RFC 4180).
+    let mut rows = Records::new(BufReader::new(f));
     let head = rows
         .next()
         .ok_or_else(|| format!("{shown}: empty"))?
         .map_err(|e| format!("{shown}: {e}"))?;
-    let cols: Vec<&str> = head.split(',').collect();
+    let head = rfc4180::split(&head.text).ok_or_else(|| format!("{shown}:1: not a header"))?;
+    let cols: Vec<&str> = head.iter().map(String::as_str).collect();
     let col = |k: &str| {
         cols.iter().position(|c| *c == k).ok_or_else(|| {
             format!(
@@ -60,10 +63,11 @@ pub fn lines(p: &Path, o: &PlotOptions) -> Result<BTreeMap<String, Vec<(f64, f64
     let iby: Vec<usize> = o.by.iter().map(|k| col(k)).collect::<Result<_, _>>()?;
     // (line, x as bits) -> (sum, n); x kept as its bits so equal values meet exactly.
     let mut acc: BTreeMap<(String, u64), (f64, f64, usize)> = BTreeMap::new();
-    for (i, r) in rows.enumerate() {
-        let line_no = i + 2;
+    for r in rows {
         let r = r.map_err(|e| format!("{shown}: {e}"))?;
-        let f: Vec<&str> = r.split(',').collect();
+        let line_no = r.line;
+        let fields = rfc4180::split(&r.text).unwrap_or_default();
+        let f: Vec<&str> = fields.iter().map(String::as_str).collect();
         if f.len() != cols.len() {
             return Err(format!("{shown}:{line_no}: not a whole row"));
         }

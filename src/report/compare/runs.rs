@@ -98,8 +98,13 @@ fn variant_configs(opts: &CompareOptions) -> Result<Built, String> {
         read.extend(run::read_files(cfg, &opts.cycle, &opts.cycles_dir));
         let n = opts.variants.len();
         reruns.push(
-            crate::report::sweep::mode_per_run(&cfg.rerun.mode, &v.name, n)
-                .map_err(|e| format!("variant {}: {e}", v.name))?,
+            crate::report::sweep::mode_per_run(
+                &cfg.rerun.mode,
+                &v.name,
+                n,
+                opts.out.as_deref().unwrap_or(Path::new("")),
+            )
+            .map_err(|e| format!("variant {}: {e}", v.name))?,
         );
     }
     Ok((cfgs, reruns, read))

@@ -160,12 +160,15 @@ pub fn jobs(o: &SweepOptions) -> Vec<Job> {
 }
 
 /// The grid's identity (see [`shard`](super::shard)): a hash of everything that decides
-/// its runs — cabin's version, the cycles (a cycle file's bytes too), the climates, the
-/// `--config` files' bytes, the `--set`s and the grid.
+/// its runs — cabin's version and its code (`CABIN_CODE_HASH`, build.rs: a hash of the
+/// sources, embedded defaults, shipped cycles and locked dependencies, so rows of another
+/// build's physics are never mixed in), the cycles (a cycle file's bytes too), the climates,
+/// the `--config` files' bytes, the `--set`s and the grid.
 pub fn grid_id(o: &SweepOptions) -> Result<String, String> {
     let mut h = Fnv::default();
     h.field(b"cabin sweep 1");
     h.field(env!("CARGO_PKG_VERSION").as_bytes());
+    h.field(env!("CABIN_CODE_HASH").as_bytes());
     for c in &o.cycles {
         h.field(c.as_bytes());
         // Each file of a `+` sequence (the spec itself is no file).
@@ -241,11 +244,19 @@ pub(super) fn job_config(
 }
 
 /// The Rerun mode of run `run` of a sweep (or a compare variant `tag`) mirroring to `mode`:
-/// a file of its own beside the one named (`x.rrd` → `x-run3.rrd`); several servers on one
-/// port cannot be, so serving is refused when there is more than one run.
-pub fn mode_per_run(mode: &str, tag: &str, runs: usize) -> Result<Option<String>, String> {
+/// a file of its own, in the output folder `dir` (beside `--out`; see
+/// [`save_in`](crate::mirror::mode::save_in), which refuses a name that leaves it), named
+/// after the one given (`x.rrd` → `dir/x-run3.rrd`); several servers on one port cannot be,
+/// so serving is refused when there is more than one run.
+pub fn mode_per_run(
+    mode: &str,
+    tag: &str,
+    runs: usize,
+    dir: &Path,
+) -> Result<Option<String>, String> {
     match mode.parse::<Mode>()? {
         Mode::Save(p) => {
+            let p = crate::mirror::mode::save_in(dir, &p)?;
             let stem = p
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())

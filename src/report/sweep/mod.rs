@@ -174,6 +174,24 @@ mod tests {
     }
 
     #[test]
+    fn each_runs_recording_lies_beside_the_out_file() {
+        let m = |mode: &str, dir: &str| mode_per_run(mode, "run3", 4, Path::new(dir));
+        assert_eq!(
+            m("save=r.rrd", "out").unwrap().unwrap(),
+            "save=out/r-run3.rrd"
+        );
+        assert_eq!(m("save=r.rrd", "").unwrap().unwrap(), "save=r-run3.rrd");
+        assert_eq!(m("save", "o").unwrap().unwrap(), "save=o/cabin-run3.rrd");
+        assert!(
+            m("save=../r.rrd", "out")
+                .unwrap_err()
+                .contains("output folder")
+        );
+        assert_eq!(m("off", "out").unwrap(), None);
+        assert!(m("serve", "out").is_err());
+    }
+
+    #[test]
     fn numbers_keep_six_significant_digits() {
         assert_eq!(number(0.1 + 0.2), "0.3");
         assert_eq!(number(12_345.678), "12345.7");

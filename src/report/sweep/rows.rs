@@ -1,6 +1,7 @@
 //! The CSV's columns (the grid's, then the summary's fields) and a run's row.
 
 use super::*;
+use crate::output::rfc4180::field;
 
 /// The summary's fields that describe the run rather than its result, in the order the rows
 /// give them (after the grid's own inputs); the results follow in the summary's order, the
@@ -93,11 +94,11 @@ pub(super) fn header(o: &SweepOptions, fields: &[String]) -> String {
     let mut out = String::from("run,cycle,climate");
     for (k, _) in &o.grid {
         out.push(',');
-        out.push_str(k);
+        out.push_str(&field(k));
     }
     for f in fields.iter().map(String::as_str).chain(ID_COLUMNS) {
         out.push(',');
-        out.push_str(f);
+        out.push_str(&field(f));
     }
     out
 }
@@ -115,20 +116,21 @@ pub(super) fn row(
         Ok(serde_json::Value::Object(m)) => m,
         _ => serde_json::Map::new(),
     };
+    // The user's strings (a cycle file, a climate, a grid value) quoted per RFC 4180.
     let mut out = format!(
         "{},{},{}",
         j.run,
-        j.cycle,
-        j.climate.as_deref().unwrap_or("")
+        field(&j.cycle),
+        field(j.climate.as_deref().unwrap_or(""))
     );
     for s in &j.sets {
         out.push(',');
-        out.push_str(s.split_once('=').map(|x| x.1).unwrap_or(""));
+        out.push_str(&field(s.split_once('=').map(|x| x.1).unwrap_or("")));
     }
     for f in fields {
         out.push(',');
         match m.get(f) {
-            Some(serde_json::Value::String(s)) => out.push_str(s),
+            Some(serde_json::Value::String(s)) => out.push_str(&field(s)),
             Some(serde_json::Value::Null) | None => {}
             Some(serde_json::Value::Number(n)) if n.is_f64() => {
                 out.push_str(&number(n.as_f64().unwrap_or(f64::NAN)))

@@ -117,6 +117,7 @@ fn prepare(o: &SweepOptions) -> Result<Prepared, String> {
             &cfg.rerun.mode,
             &format!("run{}", j.run),
             total,
+            &crate::mirror::mode::out_folder(o.out.as_deref()),
         )?);
     }
     // The CSV is opened now (a missing directory fails before any run), for appending.
