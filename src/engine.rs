@@ -656,6 +656,19 @@ impl Engine {
         self.watch.look_glass(t, film, t_glass, w);
     }
 
+    /// Take a direct normal and a diffuse horizontal irradiance, W/m², from outside (an FMU
+    /// importer's) in place of the sun's own from the next step on, `None` keeping that part
+    /// the sun's ([`Model::set_irradiance`]); [`signals`](Self::signals) show them at once.
+    pub fn set_irradiance(&mut self, dni_w_m2: Option<f64>, dhi_w_m2: Option<f64>) {
+        if !self.model.set_irradiance(dni_w_m2, dhi_w_m2) {
+            return;
+        }
+        match self.given {
+            Some((g, t_s, _)) => self.model.peek(&given_kinematics(&g, 1.0, t_s)),
+            None => self.peek(),
+        }
+    }
+
     /// Advance by `dt_s` from [`time_s`](Self::time_s) under kinematics given from outside
     /// (an FMU importer's inputs over one communication step, of any length; the speed
     /// linear from `g.speed_mps` to `g.speed_end_mps`, the rest held): the model steps as in
@@ -1118,6 +1131,58 @@ mod tests {
                 "{bad}"
             );
         }
+    }
+
+    /// Irradiance given from outside takes the place of the sun's (docs/model.md, "Sun"):
+    /// DNI = DHI = 0 under the default clear sky is the run with the sun off; under the
+    /// fixed overhead sun a DNI of 500 W/m² is the run of `sun.fixed_w_m2 = 500`; at 02:00
+    /// (the sun below the horizon) a given beam reaches nothing, a given diffuse does.
+    #[test]
+    fn given_irradiance_replaces_the_suns() {
+        use crate::physics::load::Load;
+        let run = |sets: &[&str], dni: Option<f64>, dhi: Option<f64>| {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            let cfg = crate::run::build_config(&[], &sets).unwrap();
+            let cycle = Cycle::new("steady", vec![0.0, 600.0], vec![10.0, 10.0]);
+            let mut e = Engine::new(cfg, cycle).unwrap();
+            e.set_irradiance(dni, dhi);
+            let g = Given {
+                speed_mps: 10.0,
+                speed_end_mps: 10.0,
+                ..Given::default()
+            };
+            for _ in 0..120 {
+                e.advance_given(1.0, &g).unwrap();
+            }
+            e.signals()
+        };
+        let (dir, dif) = (
+            |s: &Signals| s.out.flows.loads[Load::Dir],
+            |s: &Signals| s.out.flows.loads[Load::Dif],
+        );
+        let dark = run(&["sun.enabled=false"], None, None);
+        let zero = run(&[], Some(0.0), Some(0.0));
+        let sunny = run(&[], None, None);
+        assert!(dir(&sunny) > 100.0 && dif(&sunny) > 100.0, "{sunny:?}");
+        assert_eq!((dir(&zero), dif(&zero)), (0.0, 0.0));
+        assert!((zero.t_cabin_c - dark.t_cabin_c).abs() < 1e-9);
+        assert!(sunny.t_cabin_c > dark.t_cabin_c + 0.1);
+        // Given values under a switched-off sun change nothing.
+        let off = run(&["sun.enabled=false"], Some(900.0), Some(200.0));
+        assert_eq!(off.t_cabin_c, dark.t_cabin_c);
+        let lamps = run(&["sun.model=fixed", "sun.fixed_w_m2=500"], None, None);
+        let given = run(&["sun.model=fixed"], Some(500.0), None);
+        assert!((given.t_cabin_c - lamps.t_cabin_c).abs() < 1e-9);
+        assert!((dir(&given) - dir(&lamps)).abs() < 1e-9 && dir(&lamps) > 100.0);
+        let night = run(&["sun.clock_time_h=2"], Some(800.0), Some(100.0));
+        assert_eq!(dir(&night), 0.0);
+        assert!(dif(&night) > 10.0, "{}", dif(&night));
+        // Shown at once, before a step: the start's signals are those of the given sky.
+        let cycle = Cycle::new("steady", vec![0.0, 600.0], vec![10.0, 10.0]);
+        let mut e = Engine::new(crate::config::Config::default(), cycle).unwrap();
+        assert!(dir(&e.signals()) > 100.0);
+        e.set_irradiance(Some(0.0), Some(0.0));
+        assert_eq!(dir(&e.signals()), 0.0);
     }
 
     /// A run of steps is the same steps one by one, and stops at the end of the run.

@@ -527,6 +527,13 @@ impl<'o> Run<'o> {
         Ok(())
     }
 
+    /// Take a direct normal and a diffuse horizontal irradiance, W/m², from outside in place
+    /// of the sun's own (an FMU importer's; `None` keeps that part the sun's):
+    /// [`Engine::set_irradiance`].
+    pub fn set_irradiance(&mut self, dni_w_m2: Option<f64>, dhi_w_m2: Option<f64>) {
+        self.engine.set_irradiance(dni_w_m2, dhi_w_m2);
+    }
+
     fn io_err(&self, e: std::io::Error, rows: u64) -> String {
         format!(
             "--out {}: {e} (the trace has its first {rows} rows, each whole)",

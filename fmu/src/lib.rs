@@ -196,7 +196,12 @@ impl Instance {
         if let Some((lo, hi)) = range
             && matches!(
                 i,
-                Input::Speed | Input::Accel | Input::Grade | Input::Heading
+                Input::Speed
+                    | Input::Accel
+                    | Input::Grade
+                    | Input::Heading
+                    | Input::Dni
+                    | Input::Dhi
             )
             && !(lo..=hi).contains(&v)
         {
@@ -204,6 +209,11 @@ impl Instance {
         }
         if self.run.is_some() {
             self.apply(i, v)?;
+            if matches!(i, Input::Dni | Input::Dhi) {
+                // The sun's loads show the given sky at once (the importer may read them
+                // before the next step).
+                self.refresh();
+            }
         }
         self.inputs[i as usize] = v;
         self.set_by_importer[i as usize] = true;
@@ -217,6 +227,16 @@ impl Instance {
         };
         let setting = match i {
             Input::Speed | Input::Accel | Input::Grade | Input::Heading => return Ok(()),
+            Input::Dni | Input::Dhi => {
+                // Negative: not given (the config's sun).
+                let given = |j: Input| {
+                    let x = if j == i { v } else { self.inputs[j as usize] };
+                    (x >= 0.0).then_some(x)
+                };
+                let (dni, dhi) = (given(Input::Dni), given(Input::Dhi));
+                run.set_irradiance(dni, dhi);
+                return Ok(());
+            }
             Input::AmbientT => Setting::AmbientT(v),
             Input::AmbientRh => Setting::AmbientRh(v),
             Input::Sun => Setting::Sun(v != 0.0),
@@ -343,6 +363,7 @@ fn input_of_config(i: Input, cfg: &Config) -> f64 {
         Input::Heat => cfg.hvac.heat,
         Input::Recirc => b(cfg.hvac.recirc),
         Input::Ac => b(cfg.hvac.ac),
+        Input::Dni | Input::Dhi => vars::NOT_GIVEN,
     }
 }
 

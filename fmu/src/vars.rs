@@ -32,10 +32,13 @@ pub enum Input {
     Heat,
     Recirc,
     Ac,
+    Dni,
+    Dhi,
 }
 
 impl Input {
-    pub const ALL: [Input; 13] = [
+    /// In value-reference order; the irradiances came last, so the others kept theirs.
+    pub const ALL: [Input; 15] = [
         Input::Speed,
         Input::Accel,
         Input::Grade,
@@ -49,6 +52,8 @@ impl Input {
         Input::Heat,
         Input::Recirc,
         Input::Ac,
+        Input::Dni,
+        Input::Dhi,
     ];
 
     /// First input's value reference; the others follow in [`Input::ALL`]'s order.
@@ -120,7 +125,7 @@ impl Input {
                 "sun_on",
                 "",
                 None,
-                "Sun on (the configured clear sky or fixed sun) or off (config key sun.enabled)",
+                "Sun on (the configured clear sky or fixed sun, or dni_w_m2 and dhi_w_m2 when given) or off: no sun at all, whatever the irradiances (config key sun.enabled)",
             ),
             Input::Mode => (
                 Ty::Mode,
@@ -164,6 +169,20 @@ impl Input {
                 None,
                 "AC (compressor) switch in manual mode (hvac.ac)",
             ),
+            Input::Dni => (
+                Ty::Float64,
+                "dni_w_m2",
+                "W/m2",
+                Some((NOT_GIVEN, 1500.0)),
+                "Direct normal irradiance (on a plane facing the sun), in place of the [sun] model's beam: the sun's position stays the config's (sun.latitude_deg, day_of_year, clock_time_h, advancing with time; straight overhead for sun.model=fixed), the beam counts only while the sun is above the horizon, and each surface takes it by its angle to the sun and heading_deg; sun_on=false switches all sun off. Negative (the start value, -1): the configured clear-sky or fixed beam",
+            ),
+            Input::Dhi => (
+                Ty::Float64,
+                "dhi_w_m2",
+                "W/m2",
+                Some((NOT_GIVEN, 1000.0)),
+                "Diffuse horizontal irradiance (the sky's, on a horizontal plane), in place of the [sun] model's diffuse: each surface takes it by its tilt (ASHRAE HOF ch. 14), and the ground reflects dni_w_m2 x sin(altitude) + dhi_w_m2; sun_on=false switches all sun off. Negative (the start value, -1): the configured clear-sky diffuse",
+            ),
         }
     }
 
@@ -182,9 +201,14 @@ impl Input {
             Input::Heat => num(cfg.hvac.heat),
             Input::Recirc => b(cfg.hvac.recirc),
             Input::Ac => b(cfg.hvac.ac),
+            Input::Dni | Input::Dhi => num(NOT_GIVEN),
         }
     }
 }
+
+/// The irradiance inputs' start value, W/m²: any negative value means not given (the
+/// config's sun holds).
+pub const NOT_GIVEN: f64 = -1.0;
 
 /// An enumeration value of a control mode: 1.. in [`ControlMode::ALL`]'s order.
 pub fn mode_value(m: ControlMode) -> i64 {
@@ -494,7 +518,7 @@ fn esc(s: &str) -> String {
 }
 
 /// Units the variables use, with their SI base units, factor and offset.
-const UNITS: [(&str, &str); 14] = [
+const UNITS: [(&str, &str); 15] = [
     ("s", r#"s="1""#),
     ("m", r#"m="1""#),
     ("m/s", r#"m="1" s="-1""#),
@@ -502,6 +526,7 @@ const UNITS: [(&str, &str); 14] = [
     ("deg", r#"rad="1" factor="0.017453292519943295""#),
     ("degC", r#"K="1" offset="273.15""#),
     ("W", r#"kg="1" m="2" s="-3""#),
+    ("W/m2", r#"kg="1" s="-3""#),
     ("kg/s", r#"kg="1" s="-1""#),
     ("kg/kg", r#"factor="1""#),
     ("1", r#"factor="1""#),

@@ -241,3 +241,50 @@ def test_nan_input_is_an_error_and_the_run_goes_on(unzipped, md):
     assert math.isfinite(i.get("t_cabin_c")) and i.get("t_amb_c") == 30.0
     i.fmu.terminate()
     i.fmu.freeInstance()
+
+
+def constant_inputs(stop, **values):
+    """An input table holding each named input at one value from 0 to `stop`."""
+    sig = np.zeros(2, dtype=[("time", float)] + [(k, float) for k in values])
+    sig["time"] = [0.0, stop]
+    for k, v in values.items():
+        sig[k] = v
+    return sig
+
+
+def test_no_irradiance_given_is_no_sun(tmp_path):
+    # DNI = DHI = 0 under the default clear sky: no sun reaches the car, which is the run with
+    # the sun switched off (`cabin play --set sun.enabled=false`) on the same 120 s standstill.
+    cycle = tmp_path / "park.csv"
+    cycle.write_text("time_s,speed_mps\n0,0\n120,0\n")
+    ref = play(tmp_path, cycle, "sun.enabled=false")
+    r = simulate_fmu(FMU, stop_time=120, output_interval=1.0, output=["t_cabin_c", "q_dir_w"],
+                     input=constant_inputs(120, dni_w_m2=0.0, dhi_w_m2=0.0))
+    sunny = simulate_fmu(FMU, stop_time=120, output_interval=1.0, output=["t_cabin_c", "q_dir_w"])
+    assert np.all(r["q_dir_w"] == 0.0) and np.all(sunny["q_dir_w"] > 100.0)
+    err = np.abs(np.interp(ref["time_s"], r["time"], r["t_cabin_c"]) - ref["t_cabin_c"])
+    assert err.max() <= 1e-4, err.max()  # the trace's resolution
+
+
+def test_dni_is_the_beam_of_a_fixed_sun(tmp_path):
+    # Under `sun.model = fixed` (a test cell's lamps, straight down) a DNI of 500 W/m² is the
+    # run of `sun.fixed_w_m2 = 500`; the default 850 W/m² run differs from it.
+    cycle = tmp_path / "park.csv"
+    cycle.write_text("time_s,speed_mps\n0,0\n120,0\n")
+    ref = play(tmp_path, cycle, "sun.model=fixed", "sun.fixed_w_m2=500")
+    lamps = play(tmp_path, cycle, "sun.model=fixed")
+    r = simulate_fmu(FMU, stop_time=120, output_interval=1.0, output=["t_cabin_c"],
+                     start_values={"set": "sun.model=fixed"},
+                     input=constant_inputs(120, dni_w_m2=500.0))
+    got = np.interp(ref["time_s"], r["time"], r["t_cabin_c"])
+    assert np.abs(got - ref["t_cabin_c"]).max() <= 1e-4
+    assert np.abs(lamps["t_cabin_c"] - ref["t_cabin_c"]).max() > 0.05
+
+
+def test_irradiance_out_of_range_is_an_error(unzipped, md):
+    i = Instance(unzipped, md, "sky")
+    i.start()
+    with pytest.raises(FMICallException):
+        i.set("dni_w_m2", 5000.0)
+    assert any("dni_w_m2 = 5000" in m and "allowed -1 to 1500 W/m2" in m for m in i.log), i.log
+    i.fmu.freeInstance()

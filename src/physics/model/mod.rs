@@ -308,6 +308,9 @@ pub struct Model {
     sun_t_s: f64,
     /// The sun of the last outdoor boundary (`set_outdoor`), in place of the clear sky.
     given_sun: Option<SunState>,
+    /// Direct normal and diffuse horizontal irradiance given from outside
+    /// (`set_irradiance`), W/m², in place of the sun's own.
+    given_irradiance: (Option<f64>, Option<f64>),
     /// Every flow integrated over the run so far (as the steps applied them), J and kg.
     integrated: Flows,
     /// The last step's conservation residuals: J, kg water, kg CO₂.
@@ -372,6 +375,7 @@ impl Model {
             sun: SunState::default(),
             sun_t_s: f64::NEG_INFINITY,
             given_sun: None,
+            given_irradiance: (None, None),
             integrated: Flows::default(),
             residuals: [0.0; 3],
             stored_j: 0.0,
@@ -440,6 +444,22 @@ impl Model {
         self.given_sun = Some(o.sun);
         self.sun_t_s = f64::NEG_INFINITY;
         self.solver.invalidate();
+    }
+
+    /// Take a direct normal (`dni_w_m2`) and a diffuse horizontal (`dhi_w_m2`) irradiance,
+    /// W/m², from outside (an FMU importer's) in place of the sun's own beam and diffuse
+    /// (clear sky, fixed, or a weather file's); `None` keeps that part the sun's. The sun's
+    /// position stays the model's, the beam counts only while the sun is above the horizon
+    /// (as a weather file's), and a sun switched off (`sun.enabled = false`) stays off: the
+    /// surfaces take them by ASHRAE HOF 2009 ch. 14 as they take the clear sky's. A change
+    /// takes effect from the next step (the sun is taken again then); whether it was one.
+    pub fn set_irradiance(&mut self, dni_w_m2: Option<f64>, dhi_w_m2: Option<f64>) -> bool {
+        if (dni_w_m2, dhi_w_m2) == self.given_irradiance {
+            return false;
+        }
+        self.given_irradiance = (dni_w_m2, dhi_w_m2);
+        self.sun_t_s = f64::NEG_INFINITY;
+        true
     }
 
     /// Every flow integrated over the run so far, J and kg.
@@ -569,10 +589,20 @@ impl Model {
         // it every 10 simulated seconds.
         let moved = t_s - self.sun_t_s >= SUN_REFRESH_S || t_s < self.sun_t_s;
         if moved {
-            self.sun = match self.given_sun {
+            let mut sun = match self.given_sun {
                 Some(sun) => sun,
                 None => self.d.sun_day.at_run_time(t_s),
             };
+            if self.params.sun.enabled {
+                let (dni, dhi) = self.given_irradiance;
+                if let Some(e_b) = dni {
+                    sun.e_b_w_m2 = if sun.altitude_rad > 0.0 { e_b } else { 0.0 };
+                }
+                if let Some(e_d) = dhi {
+                    sun.e_d_w_m2 = e_d;
+                }
+            }
+            self.sun = sun;
             self.sun_t_s = t_s;
         }
         // The memo holds for its heading until the sun moves.
