@@ -194,10 +194,11 @@ fn outputs_and_figures_for_every_variant() {
     // It explains itself: the run context, a written result, a real table with units.
     for want in [
         "<h2>Run context</h2>",
-        "<h2>Result</h2>",
+        "<h2>What changed most</h2>",
         "<th>unit</th>",
         "<td>sun direct mean</td><td>W</td>",
-        "B's HVAC draws",
+        "the HVAC draws",
+        "Mechanism: ",
         "against A",
     ] {
         assert!(report.contains(want), "{want}");
@@ -217,4 +218,139 @@ fn bad_variant_keys_are_named() {
     let mut o = opts(None);
     o.variants.truncate(1);
     assert!(compare::run(&o).err().unwrap().contains("at least two"));
+}
+
+/// Each column's mean over a variant's trace CSV (the rows the report saw, written by the
+/// CSV writer, not its statistics).
+fn csv_means(path: &std::path::Path) -> std::collections::HashMap<String, f64> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut sum = vec![0.0; head.len()];
+    let mut n = 0.0;
+    for l in lines {
+        for (s, v) in sum.iter_mut().zip(l.split(',')) {
+            *s += v.parse::<f64>().unwrap_or(f64::NAN);
+        }
+        n += 1.0;
+    }
+    head.into_iter()
+        .zip(sum.into_iter().map(|s| s / n))
+        .collect()
+}
+
+/// The report leads with what changed most (issue 24, item 8), on README's convection
+/// example: the verdict comes before the context and the table, names h_out with its
+/// change as the table has it, ranks the loads by how far their means moved (checked against
+/// the variants' CSVs), and bounds the cabin's move by the air stream, ṁ c_p from the CSV's
+/// blower flow.
+#[test]
+fn the_report_leads_with_what_changed_most() {
+    let dir = crate::common::tmp("leads_with_most");
+    let o = CompareOptions {
+        cycle: "lap".into(),
+        variants: vec![
+            Variant::parse("A", "convection.model=constant").unwrap(),
+            Variant::parse("B", "convection.model=flat_plate").unwrap(),
+        ],
+        out: Some(dir.clone()),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    let res = compare::run(&o).unwrap();
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let most = report.find("<h2>What changed most</h2>").unwrap();
+    assert!(most < report.find("<h2>Run context</h2>").unwrap());
+    assert!(most < report.find("<h2>Numbers</h2>").unwrap());
+    let h = row(&res, "h_out mean, W/m²K");
+    let pct = 100.0 * (h[1] - h[0]) / h[0];
+    assert!(pct > 50.0, "{pct}");
+    let want = format!(
+        "outside film coefficient h_out, {:.1} against {:.1} W/m²K (+{pct:.0} %)",
+        h[1], h[0]
+    );
+    assert!(report.contains(&want), "{want}");
+    // The loads in the order of how far their means moved.
+    let (ma, mb) = (csv_means(&dir.join("A.csv")), csv_means(&dir.join("B.csv")));
+    let cols = [
+        ("sun direct", "q_dir_w"),
+        ("sun diffuse", "q_dif_w"),
+        ("sun reflect", "q_ref_w"),
+        ("ambient", "q_amb_w"),
+        ("ventilation", "q_ven_w"),
+        ("hvac", "q_hvac_w"),
+    ];
+    let mut moved: Vec<(&str, f64)> = cols
+        .iter()
+        .map(|(n, c)| (*n, mb[*c] - ma[*c]))
+        .filter(|(_, d)| d.abs() >= 0.6)
+        .collect();
+    moved.sort_by(|x, y| y.1.abs().total_cmp(&x.1.abs()));
+    assert!(moved.len() >= 2, "{moved:?}");
+    let list_at = report.find("largest change first: ").unwrap();
+    let mut at = list_at;
+    for (n, _) in &moved {
+        let here = report[list_at..].find(&format!("{n} ")).unwrap() + list_at;
+        assert!(
+            here >= at,
+            "{n} out of order in {}",
+            &report[list_at..list_at + 120]
+        );
+        at = here;
+    }
+    // The mechanism, with the air stream's conductance: ṁ c_p of the CSV's blower flow.
+    let g = ma["fan_kg_s"] * 1006.0;
+    assert!(report.contains("Mechanism: h_out is the film"), "mechanism");
+    assert!(report.contains(&format!("c_p = {g:.0} W/K")), "{g}");
+    let t = row(&res, "cabin T final, °C");
+    assert!(report.contains(&format!("the cabin air ends {:.2} K cooler", t[0] - t[1])));
+}
+
+/// For an auto-mode variant the report shows what the controller ran, not the dashboard's
+/// settings: the run context's fan, AC and recirculation are the means of the variant's
+/// trace (its blower flow, compressor state and recirculated share), and the verdict says
+/// the HVAC ran differently.
+#[test]
+fn an_auto_variant_shows_what_the_controller_ran() {
+    let dir = crate::common::tmp("auto_ran");
+    let o = CompareOptions {
+        cycle: "lap".into(),
+        sets: vec!["ambient.t_c=35".into()],
+        variants: vec![
+            Variant::parse("A", "control.mode=manual").unwrap(),
+            Variant::parse("B", "control.mode=auto").unwrap(),
+        ],
+        out: Some(dir.clone()),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    compare::run(&o).unwrap();
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let b = csv_means(&dir.join("B.csv"));
+    let row_b = &report[report.find("<td><b>B</b></td>").unwrap()..];
+    let row_b = &row_b[..row_b.find("</tr>").unwrap()];
+    let number_after = |s: &str, key: &str| -> f64 {
+        let at = s.find(key).unwrap_or_else(|| panic!("{key} in {s}")) + key.len();
+        s[at..].split(' ').next().unwrap().parse().unwrap()
+    };
+    let fan = number_after(row_b, ">ran ");
+    assert!(
+        (fan - b["fan_kg_s"]).abs() < 0.0015,
+        "{fan} against {}",
+        b["fan_kg_s"]
+    );
+    let ac = number_after(&row_b[row_b.find("kg/s mean").unwrap()..], "<td>ran ");
+    assert!(
+        (ac - 100.0 * b["ac"]).abs() < 0.6,
+        "{ac} against {}",
+        b["ac"]
+    );
+    let recirc = number_after(&row_b[row_b.find("of the time").unwrap()..], "<td>ran ");
+    assert!((recirc - 100.0 * b["recirc_frac"]).abs() < 0.6, "{recirc}");
+    // The controller did not run the dashboard's 0.060 kg/s, fresh air.
+    assert!((b["fan_kg_s"] - 0.06).abs() > 0.005 || b["recirc_frac"] > 0.05);
+    assert!(
+        report.contains("B's HVAC ran differently: blower"),
+        "verdict"
+    );
 }

@@ -62,18 +62,39 @@ pub(super) fn report_html(
         s0.duration_s,
         s0.distance_m / 1e3
     );
+    // What changed most, first.
+    let _ = writeln!(o, "<h2>What changed most</h2>");
+    for p in verdict(res) {
+        let _ = writeln!(o, "<p>{}</p>", html(&p));
+    }
     // The run context.
     let _ = writeln!(
         o,
-        "<h2>Run context</h2>\n<table>\n<tr><th></th><th>settings</th><th>powertrain</th><th>control</th><th>convection</th><th class=n>ambient</th><th>sun</th><th class=n>fan</th><th>AC</th><th>recirculation</th></tr>"
+        "<h2>Run context</h2>\n<table>\n<tr><th></th><th>settings</th><th>powertrain</th><th>control</th><th>convection</th><th class=n>ambient</th><th>sun</th><th class=n>fan</th><th>AC</th><th>recirculation</th><th class=n>vents</th></tr>"
     );
     for (i, r) in res.results.iter().enumerate() {
         let c = &r.context;
         let on = |b: bool| if b { "on" } else { "off" };
+        // Manual mode runs the dashboard's settings; any other mode runs its own: what it
+        // ran is shown (means over the run), not the settings it does not use.
+        let (fan, ac, recirc) = if r.summary.control_mode == "manual" {
+            (
+                format!("{:.3} kg/s", c.fan_kg_s),
+                on(c.ac).to_string(),
+                on(c.recirc).to_string(),
+            )
+        } else {
+            let x = &r.trace.ran;
+            (
+                format!("ran {:.3} kg/s mean", x.fan_kg_s()),
+                format!("ran {:.0} % of the time", 100.0 * x.compressor_on()),
+                format!("ran {:.0} % mean", 100.0 * x.recirc_frac()),
+            )
+        };
         let _ = writeln!(
             o,
             "<tr><td><b>{}</b></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
-             <td class=n>{:.1} °C, {:.0} % RH</td><td>{}</td><td class=n>{:.3} kg/s</td><td>{}</td><td>{}</td></tr>",
+             <td class=n>{:.1} °C, {:.0} % RH</td><td>{}</td><td class=n>{}</td><td>{}</td><td>{}</td><td class=n>{:.1} °C</td></tr>",
             html(&label(i, &r.variant.name)),
             html(&sets_text(&r.variant)),
             html(&r.summary.powertrain),
@@ -82,16 +103,19 @@ pub(super) fn report_html(
             c.t_amb_c,
             c.rh_amb * 100.0,
             on(c.sun),
-            c.fan_kg_s,
-            on(c.ac),
-            on(c.recirc)
+            html(&fan),
+            html(&ac),
+            html(&recirc),
+            r.trace.ran.t_vent_c()
         );
     }
     let _ = writeln!(o, "</table>");
-    let _ = writeln!(o, "<h2>Result</h2>");
-    for p in verdict(res) {
-        let _ = writeln!(o, "<p>{}</p>", html(&p));
-    }
+    let _ = writeln!(
+        o,
+        "<p>Fan, AC and recirculation are the settings in manual mode; in any other mode the \
+         controller sets them, and the table shows what it ran (means over the run; AC: the \
+         share of the time the compressor ran). Vents: the mean air temperature at the vents.</p>"
+    );
     // The table.
     let _ = write!(
         o,

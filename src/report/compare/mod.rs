@@ -18,7 +18,7 @@ mod verdict;
 pub use figures::figures;
 pub use runs::{run, run_until};
 pub use table::table;
-pub use trace::{FIGURE_POINTS, Probe, Stats, Trace};
+pub use trace::{FIGURE_POINTS, Probe, Ran, Stats, Trace};
 pub use verdict::verdict;
 
 use figures::*;

@@ -40,6 +40,15 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
         row(format!("{n} peak, W"), &|r| r.trace.stats.load_peak(i));
     }
     row("h_out mean, W/m²K".into(), &|r| r.trace.stats.h_out_mean());
+    // What the HVAC ran (in auto the controller's choice, not the dashboard's settings).
+    row("blower mean, kg/s".into(), &|r| r.trace.ran.fan_kg_s());
+    row("recirculated mean, %".into(), &|r| {
+        100.0 * r.trace.ran.recirc_frac()
+    });
+    row("compressor running, %".into(), &|r| {
+        100.0 * r.trace.ran.compressor_on()
+    });
+    row("vent T mean, °C".into(), &|r| r.trace.ran.t_vent_c());
     row("evaporator, kJ".into(), &|r| r.summary.e_evap_kj);
     row("compressor, kJ".into(), &|r| r.summary.e_compressor_kj);
     row("heater, kJ".into(), &|r| r.summary.e_heater_kj);
@@ -70,7 +79,7 @@ pub(super) fn unit_of(metric: &str) -> &str {
 /// Decimals a unit is shown with, the same in every column of its row.
 pub(super) fn decimals(unit: &str) -> usize {
     match unit {
-        "L" | "kWh" => 3,
+        "L" | "kWh" | "kg/s" => 3,
         "°C" | "L/100 km" => 2,
         "%" | "kJ" | "g" | "W/m²K" => 1,
         _ => 0, // W, s, ppm

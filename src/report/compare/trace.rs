@@ -26,6 +26,8 @@ pub struct Trace {
     pub w_vent: Vec<(f64, f64)>,
     /// Every row's loads and h_out, for the means and peaks.
     pub stats: Stats,
+    /// What the HVAC ran, over every row.
+    pub ran: Ran,
     /// The cabin temperature and RH at the table's times.
     pub probes: Vec<Probe>,
     /// Rows seen, and the spacing (in rows) of the ones kept.
@@ -76,6 +78,55 @@ impl Stats {
     /// Mean outside convection coefficient, W/m²K.
     pub fn h_out_mean(&self) -> f64 {
         self.mean(9)
+    }
+}
+
+/// What the HVAC ran, as means over every row: in auto (or ideal, or off) the controller's
+/// doing, not the dashboard's settings.
+#[derive(Debug, Clone, Default)]
+pub struct Ran {
+    n: u64,
+    fan_kg_s: f64,
+    recirc_frac: f64,
+    compressor_on: f64,
+    t_vent_c: f64,
+}
+
+impl Ran {
+    fn push(&mut self, s: &Signals) {
+        self.n += 1;
+        self.fan_kg_s += s.out.fan_kg_s;
+        self.recirc_frac += s.out.recirc_frac;
+        self.compressor_on += f64::from(u8::from(s.out.ac));
+        self.t_vent_c += s.t_vent_c;
+    }
+
+    fn mean(&self, sum: f64) -> f64 {
+        if self.n == 0 {
+            f64::NAN
+        } else {
+            sum / self.n as f64
+        }
+    }
+
+    /// Mean blower flow after its lag, kg/s.
+    pub fn fan_kg_s(&self) -> f64 {
+        self.mean(self.fan_kg_s)
+    }
+
+    /// Mean recirculated share of the intake after the flap's lag, 0..1.
+    pub fn recirc_frac(&self) -> f64 {
+        self.mean(self.recirc_frac)
+    }
+
+    /// Share of the rows with the compressor running, 0..1.
+    pub fn compressor_on(&self) -> f64 {
+        self.mean(self.compressor_on)
+    }
+
+    /// Mean air temperature at the vents (the discharge), °C.
+    pub fn t_vent_c(&self) -> f64 {
+        self.mean(self.t_vent_c)
     }
 }
 
@@ -142,6 +193,7 @@ impl Trace {
             w_cabin: Vec::new(),
             w_vent: Vec::new(),
             stats: Stats::default(),
+            ran: Ran::default(),
             probes: probe_times_s.iter().map(|&t| Probe::new(t)).collect(),
             rows: 0,
             every: 1,
@@ -159,6 +211,7 @@ impl Trace {
         }
         v[9] = o.h_out_w_m2k;
         self.stats.push(&v);
+        self.ran.push(s);
         let p = (s.time_s, s.t_cabin_c, 100.0 * s.rh_cabin);
         for probe in &mut self.probes {
             probe.push(p);

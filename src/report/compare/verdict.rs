@@ -1,145 +1,338 @@
-//! The verdict: what differs between the variants, in sentences.
+//! The verdict: what differs between the variants, in sentences, what changed most first.
+//!
+//! Each later variant against A, in this order: what the user compares them for (the cabin
+//! air and the HVAC's energy), the larger change first; the difference behind it (the
+//! quantity that changed most, relatively) and its effect on the cabin's heat balance, the
+//! loads ranked by how much heat they moved; the mechanism in one sentence; then the cost
+//! and the comfort.
 
 use super::*;
 
-/// A few sentences on what the variants' numbers say, B (and C, …) against A.
+/// The HVAC's energy over a run, kJ: compressor, heater and blower.
+fn hvac_kj(s: &Summary) -> f64 {
+    s.e_compressor_kj + s.e_heater_kj + s.e_blower_kj
+}
+
+/// A signed number with its unit, "+2 W" or "−3 W" (no "−0").
+fn signed(v: f64, decimals: usize, unit: &str) -> String {
+    let s = format!("{:.*}", decimals, v.abs());
+    let zero = s.chars().all(|c| c == '0' || c == '.');
+    let sign = if zero {
+        "±"
+    } else if v > 0.0 {
+        "+"
+    } else {
+        "−"
+    };
+    format!("{sign}{s} {unit}").trim_end().to_string()
+}
+
+/// `b` against `a` in percent of `a`, or None when `a` is about 0.
+fn rel_pct(a: f64, b: f64) -> Option<f64> {
+    (a.abs() > 1e-9 && a.is_finite() && b.is_finite()).then(|| 100.0 * (b - a) / a.abs())
+}
+
+/// What the HVAC ran in a variant (means over the run).
+struct Ran {
+    mode: String,
+    fan_kg_s: f64,
+    recirc_pct: f64,
+    compressor_pct: f64,
+    t_vent_c: f64,
+}
+
+impl Ran {
+    fn of(r: &VariantResult) -> Ran {
+        let x = &r.trace.ran;
+        Ran {
+            mode: r.summary.control_mode.clone(),
+            fan_kg_s: x.fan_kg_s(),
+            recirc_pct: 100.0 * x.recirc_frac(),
+            compressor_pct: 100.0 * x.compressor_on(),
+            t_vent_c: x.t_vent_c(),
+        }
+    }
+
+    /// Whether the HVAC ran differently enough to be the story: another mode, 5 % more or
+    /// less air, 5 points more or less recirculation or compressor time, or 1 K at the vents.
+    fn differs(&self, o: &Ran) -> bool {
+        self.mode != o.mode
+            || rel_pct(o.fan_kg_s, self.fan_kg_s).is_some_and(|p| p.abs() >= 5.0)
+            || (self.recirc_pct - o.recirc_pct).abs() >= 5.0
+            || (self.compressor_pct - o.compressor_pct).abs() >= 5.0
+            || (self.t_vent_c - o.t_vent_c).abs() >= 1.0
+    }
+
+    fn text(&self) -> String {
+        format!(
+            "blower {:.3} kg/s, {:.0} % recirculated, compressor running {:.0} % of the time, \
+             vents at {:.1} °C",
+            self.fan_kg_s, self.recirc_pct, self.compressor_pct, self.t_vent_c
+        )
+    }
+}
+
+/// A few sentences on what the variants' numbers say, B (and C, …) against A, what changed
+/// most first.
 pub fn verdict(res: &CompareResult) -> Vec<String> {
     let a = &res.results[0];
-    let mut out = Vec::new();
-    let hvac_kj = |s: &Summary| s.e_compressor_kj + s.e_heater_kj + s.e_blower_kj;
-    for (i, b) in res.results.iter().enumerate().skip(1) {
-        let (sa, sb) = (&a.summary, &b.summary);
-        let (an, bn) = (&a.variant.name, &b.variant.name);
-        let mut p = format!(
-            "{} ({}) against {} ({}).",
-            label(i, bn),
-            sets_text(&b.variant),
-            label(0, an),
-            sets_text(&a.variant)
-        );
-        let (ea, eb) = (hvac_kj(sa), hvac_kj(sb));
-        let d = eb - ea;
-        let pct = if ea.abs() > 1e-9 {
-            format!(" ({:+.0} %)", 100.0 * d / ea)
+    res.results
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, b)| against(a, b, i))
+        .collect()
+}
+
+fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
+    let (sa, sb) = (&a.summary, &b.summary);
+    let (an, bn) = (&a.variant.name, &b.variant.name);
+    let mut p = format!(
+        "{} ({}) against {} ({}).",
+        label(i, bn),
+        sets_text(&b.variant),
+        label(0, an),
+        sets_text(&a.variant)
+    );
+
+    // 1. What the comparison is for, the larger change first: the cabin air (against how
+    //    far A's cabin is from the outside air) and the HVAC's energy (against A's).
+    let dt = sb.t_cabin_final_c - sa.t_cabin_final_c;
+    let dt_mean = sb.t_cabin_mean_c - sa.t_cabin_mean_c;
+    let (ea, eb) = (hvac_kj(sa), hvac_kj(sb));
+    let ended = |d: f64| {
+        if d.abs() < 0.005 {
+            "the same".to_string()
         } else {
-            String::new()
-        };
-        let _ = write!(
-            p,
-            " {bn}'s HVAC draws {eb:.0} kJ over the run, {} {an}'s \
-             (compressor {:.0} against {:.0} kJ, heater {:.0} against {:.0} kJ, blower {:.0} \
-             against {:.0} kJ).",
-            if d.abs() < 0.5 {
-                "the same as".to_string()
-            } else {
-                format!(
-                    "{:.0} kJ{pct} {} than",
-                    d.abs(),
-                    if d >= 0.0 { "more" } else { "less" }
-                )
-            },
-            sb.e_compressor_kj,
-            sa.e_compressor_kj,
-            sb.e_heater_kj,
-            sa.e_heater_kj,
-            sb.e_blower_kj,
-            sa.e_blower_kj
-        );
-        // What it costs: fuel for an engine, battery energy for an EV (each side its own).
-        let cost = |s: &Summary| match (
-            s.fuel_hvac_l,
-            s.fuel_hvac_l_per_100km,
-            s.ev_hvac_kwh,
-            s.ev_range_penalty_pct,
-        ) {
-            (Some(l), Some(l100), _, _) => {
-                Some(format!("{:.1} mL of fuel ({l100:.2} L/100 km)", l * 1e3))
-            }
-            (_, _, Some(kwh), Some(pen)) => Some(format!(
-                "{kwh:.3} kWh from the battery ({pen:.1} % of the range)"
-            )),
-            _ => None,
-        };
-        if let (Some(cb), Some(ca)) = (cost(sb), cost(sa)) {
-            let _ = write!(p, " It costs {cb} in {bn} against {ca} in {an}.");
+            format!(
+                "{:.2} K {}",
+                d.abs(),
+                if d > 0.0 { "warmer" } else { "cooler" }
+            )
         }
-        let dt = sb.t_cabin_final_c - sa.t_cabin_final_c;
-        let _ = write!(
-            p,
-            " The cabin ends at {:.1} °C against {:.1} °C ({}).",
-            sb.t_cabin_final_c,
-            sa.t_cabin_final_c,
-            if dt.abs() < 0.05 {
-                "the same".to_string()
-            } else {
-                format!(
-                    "{:.1} K {}",
-                    dt.abs(),
-                    if dt > 0.0 { "warmer" } else { "cooler" }
-                )
-            }
-        );
-        let _ = match (sb.time_to_comfort_s, sa.time_to_comfort_s) {
-            // Comfort is the operative temperature's (air and walls' radiation), which can
-            // stay off while the air is at the set-point: said so, not to read as a
-            // contradiction of the final air temperature.
-            (None, None) => write!(
-                p,
-                " The operative temperature (air and the walls' radiation) comes within 1 K of \
-                 the set-point in neither."
-            ),
-            (Some(tb), Some(ta)) => write!(
-                p,
-                " The operative temperature (air and the walls' radiation) comes within 1 K of \
-                 the set-point after {tb:.0} s in {bn}, {ta:.0} s in {an}."
-            ),
-            (Some(tb), None) => write!(
-                p,
-                " The operative temperature (air and the walls' radiation) comes within 1 K of \
-                 the set-point after {tb:.0} s in {bn}, never in {an}."
-            ),
-            (None, Some(ta)) => write!(
-                p,
-                " The operative temperature (air and the walls' radiation) never comes within \
-                 1 K of the set-point in {bn}; in {an} after {ta:.0} s."
-            ),
-        };
-        // Why: the load whose mean moved most, and the HVAC's own flow.
-        let means = |r: &VariantResult| -> Vec<f64> {
-            (0..9).map(|i| r.trace.stats.load_mean(i)).collect()
-        };
-        let (ma, mb) = (means(a), means(b));
-        let hvac = Load::NINE
+    };
+    let cabin = format!(
+        "the cabin air ends {} ({:.2} against {:.2} °C; {} on average over the run)",
+        ended(dt),
+        sb.t_cabin_final_c,
+        sa.t_cabin_final_c,
+        signed(dt_mean, 2, "K")
+    );
+    let energy = format!(
+        "the HVAC draws {:.0} against {:.0} kJ ({}; compressor {:.0} against {:.0}, heater \
+         {:.0} against {:.0}, blower {:.0} against {:.0} kJ)",
+        eb,
+        ea,
+        rel_pct(ea, eb).map_or("—".into(), |x| signed(x, 1, "%")),
+        sb.e_compressor_kj,
+        sa.e_compressor_kj,
+        sb.e_heater_kj,
+        sa.e_heater_kj,
+        sb.e_blower_kj,
+        sa.e_blower_kj
+    );
+    let span_k = (a.context.t_amb_c - sa.t_cabin_final_c).abs().max(1.0);
+    let score_t = dt.abs() / span_k;
+    let score_e = if ea.abs() > 1e-9 {
+        (eb - ea).abs() / ea.abs()
+    } else {
+        (eb - ea).abs().min(1.0)
+    };
+    let (first, second) = if score_e > score_t {
+        (energy, cabin)
+    } else {
+        (cabin, energy)
+    };
+    let _ = write!(p, " For the cabin and the energy, {first}, and {second}.");
+
+    // 2. The difference behind it: the quantity that changed most (relatively), and the
+    //    loads ranked by the heat they moved.
+    let loads: Vec<(&str, f64, f64)> = Load::NINE
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            (
+                l.info().label,
+                a.trace.stats.load_mean(k),
+                b.trace.stats.load_mean(k),
+            )
+        })
+        .collect();
+    let hvac_k = Load::NINE
+        .iter()
+        .position(|l| *l == Load::Hvac)
+        .unwrap_or(8);
+    let d_hvac = loads[hvac_k].2 - loads[hvac_k].1;
+    let d_loads: f64 = loads
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != hvac_k)
+        .map(|(_, (_, x, y))| y - x)
+        .sum();
+    let (ra, rb) = (Ran::of(a), Ran::of(b));
+    let (ha, hb) = (a.trace.stats.h_out_mean(), b.trace.stats.h_out_mean());
+    let h_pct = rel_pct(ha, hb).unwrap_or(0.0);
+    let fan_pct = rel_pct(ra.fan_kg_s, rb.fan_kg_s).unwrap_or(0.0);
+    let mut ranked: Vec<(&str, f64)> = loads
+        .iter()
+        .map(|(n, x, y)| (*n, y - x))
+        .filter(|(_, d)| d.abs() >= 0.5)
+        .collect();
+    ranked.sort_by(|x, y| y.1.abs().total_cmp(&x.1.abs()));
+    let effect = if ranked.is_empty() {
+        "no load on the cabin moves by as much as 0.5 W on average".to_string()
+    } else {
+        let list: Vec<String> = ranked
             .iter()
-            .position(|l| *l == Load::Hvac)
-            .unwrap_or(8);
-        if let Some(k) = (0..9)
-            .filter(|&k| k != hvac)
-            .max_by(|&x, &y| (mb[x] - ma[x]).abs().total_cmp(&(mb[y] - ma[y]).abs()))
-            .filter(|&k| (mb[k] - ma[k]).abs() >= 1.0)
-        {
-            let _ = write!(
-                p,
-                " Of the loads on the cabin, {} changes most: {:.0} W on average in {bn} \
-                 against {:.0} W in {an}",
-                Load::NINE[k].info().label,
-                mb[k],
-                ma[k]
-            );
-            let _ = write!(
-                p,
-                ", and the HVAC's own heat flow is {:.0} W against {:.0} W (+ heats the cabin).",
-                mb[hvac], ma[hvac]
-            );
-        } else {
-            let _ = write!(
-                p,
-                " The loads on the cabin barely differ; the HVAC's own heat flow is {:.0} W \
-                 against {:.0} W on average (+ heats the cabin).",
-                mb[hvac], ma[hvac]
-            );
-        }
-        out.push(p);
+            .take(5)
+            .map(|(n, d)| format!("{n} {}", signed(*d, 0, "W")))
+            .collect();
+        format!(
+            "the mean loads on the cabin, largest change first: {} (+ heats the cabin)",
+            list.join(", ")
+        )
+    };
+    let hvac_ran_differently = rb.differs(&ra);
+    let cause = if hvac_ran_differently {
+        format!(
+            "{bn}'s HVAC ran differently: {} ({}) against {} ({})",
+            rb.text(),
+            rb.mode,
+            ra.text(),
+            ra.mode
+        )
+    } else if h_pct.abs() >= 10.0 && h_pct.abs() >= fan_pct.abs() {
+        format!(
+            "the largest relative difference is the outside film coefficient h_out, {hb:.1} \
+             against {ha:.1} W/m²K ({})",
+            signed(h_pct, 0, "%")
+        )
+    } else {
+        "the HVAC ran the same way in both".to_string()
+    };
+    let _ = write!(p, " Behind it: {cause}; {effect}.");
+
+    // 3. The mechanism, in one sentence.
+    let amb = loads.iter().find(|(n, _, _)| *n == "ambient");
+    let _ = write!(p, " Mechanism: ");
+    let hvac_abs = loads[hvac_k].1.abs();
+    let share = if hvac_abs > 1e-9 {
+        format!(
+            ", {:.1} % of the {:.0} W the HVAC moves",
+            100.0 * d_loads.abs() / hvac_abs,
+            hvac_abs
+        )
+    } else {
+        String::new()
+    };
+    // With the HVAC's settings held, a changed load leaves the cabin in the air stream:
+    // at steady state T_cabin moves by ΔQ / (ṁ c_p) when the vents hold their temperature
+    // (fresh air through the coil), less when the walls also take part.
+    let g_w_k = ra.fan_kg_s * psychro::CP_DA_J_KGK;
+    let held = !hvac_ran_differently && ra.mode == "manual" && ra.recirc_pct < 5.0;
+    let bound = if held && g_w_k > 1.0 {
+        format!(
+            "; the air stream ({:.3} kg/s × c_p = {g_w_k:.0} W/K) carries it out, which at \
+             steady state moves the cabin air by at most {:.2} K",
+            ra.fan_kg_s,
+            (d_loads / g_w_k).abs()
+        )
+    } else {
+        String::new()
+    };
+    if hvac_ran_differently {
+        let _ = write!(
+            p,
+            "the HVAC's own heat flow changes by {} while the other loads change by {} net, so \
+             the cabin air follows the HVAC: it ends {}.",
+            signed(d_hvac, 0, "W"),
+            signed(d_loads, 0, "W"),
+            ended(dt)
+        );
+    } else if h_pct.abs() >= 10.0 {
+        let sun: f64 = loads
+            .iter()
+            .filter(|(n, _, _)| n.starts_with("sun"))
+            .map(|(_, x, y)| y - x)
+            .sum();
+        let amb_text = amb
+            .and_then(|(_, x, y)| rel_pct(*x, *y).map(|pc| (y - x, pc)))
+            .map_or(String::new(), |(d, pc)| {
+                format!(
+                    " the heat conducted in from outside by only {} ({}, the ambient load)",
+                    signed(pc, 1, "%"),
+                    signed(d, 0, "W")
+                )
+            });
+        let _ = write!(
+            p,
+            "h_out is the film on the walls' and glass's outer side, in series with their \
+             conduction and the inside film, so {} of it changes{amb_text} and sends {} of the \
+             sun the skins and glass absorb {} (sun {}); the loads' net {}{share}, is all that \
+             reaches the cabin{bound}; the cabin air ends {}.",
+            signed(h_pct, 0, "%"),
+            if h_pct > 0.0 { "more" } else { "less" },
+            if h_pct > 0.0 {
+                "back outside"
+            } else {
+                "into the cabin"
+            },
+            signed(sun, 0, "W"),
+            signed(d_loads, 0, "W"),
+            ended(dt)
+        );
+    } else {
+        let _ = write!(
+            p,
+            "the loads on the cabin change by {} net{share}, and the HVAC's own heat flow by \
+             {}{bound}; the cabin air ends {}.",
+            signed(d_loads, 0, "W"),
+            signed(d_hvac, 0, "W"),
+            ended(dt)
+        );
     }
-    out
+
+    // 4. What it costs: fuel for an engine, battery energy for an EV (each side its own).
+    let cost = |s: &Summary| match (
+        s.fuel_hvac_l,
+        s.fuel_hvac_l_per_100km,
+        s.ev_hvac_kwh,
+        s.ev_range_penalty_pct,
+    ) {
+        (Some(l), Some(l100), _, _) => {
+            Some(format!("{:.1} mL of fuel ({l100:.2} L/100 km)", l * 1e3))
+        }
+        (_, _, Some(kwh), Some(pen)) => Some(format!(
+            "{kwh:.3} kWh from the battery ({pen:.1} % of the range)"
+        )),
+        _ => None,
+    };
+    if let (Some(cb), Some(ca)) = (cost(sb), cost(sa)) {
+        let _ = write!(p, " It costs {cb} in {bn} against {ca} in {an}.");
+    }
+    // 5. Comfort is the operative temperature's (air and walls' radiation), which can stay
+    //    off while the air is at the set-point: said so, not to read as a contradiction.
+    let _ = match (sb.time_to_comfort_s, sa.time_to_comfort_s) {
+        (None, None) => write!(
+            p,
+            " The operative temperature (air and the walls' radiation) comes within 1 K of \
+             the set-point in neither."
+        ),
+        (Some(tb), Some(ta)) => write!(
+            p,
+            " The operative temperature (air and the walls' radiation) comes within 1 K of \
+             the set-point after {tb:.0} s in {bn}, {ta:.0} s in {an}."
+        ),
+        (Some(tb), None) => write!(
+            p,
+            " The operative temperature (air and the walls' radiation) comes within 1 K of \
+             the set-point after {tb:.0} s in {bn}, never in {an}."
+        ),
+        (None, Some(ta)) => write!(
+            p,
+            " The operative temperature (air and the walls' radiation) never comes within \
+             1 K of the set-point in {bn}; in {an} after {ta:.0} s."
+        ),
+    };
+    p
 }
