@@ -175,7 +175,9 @@ pub fn pmv(
     let mut n = 0;
     while (xn - xf).abs() > 1.5e-4 {
         xf = 0.5 * (xf + xn);
-        let hcn = 2.38 * (100.0 * xf - taa).abs().powf(0.25);
+        // x^0.25 as two square roots: the same value to rounding, a tenth of `powf`'s cost
+        // (PMV is on every trace row).
+        let hcn = 2.38 * (100.0 * xf - taa).abs().sqrt().sqrt();
         hc = hcf.max(hcn);
         xn = (p5 + p4 * hc - p2 * xf.powi(4)) / (100.0 + p3 * hc);
         n += 1;

@@ -270,19 +270,18 @@ impl Ros2 {
         for i in 0..NX {
             out[i] += tau * (1.5 * k1[i] + 0.5 * k2[i]);
         }
-        // The flows: F's stages with the same W, `k_F = F + γτ J_F k` (no solve).
+        // The flows: F's stages with the same W, `k_F = F + γτ J_F k` (no solve). Their
+        // weights 3/2, 1/2 with `k_F2 = F₂ − 2 k_F1 + γτ J_F k₂` sum to
+        // `τ/2 (F₁ + F₂ + γτ J_F (k₁ + k₂))`: one product with `J_F`, not two.
+        let mut ks = Vect::zeros();
+        for (i, v) in ks.iter_mut().enumerate() {
+            *v = k1[i] + k2[i];
+        }
         let jf = &*self.jac_flows;
-        let (k1v, k2v) = (
-            Vect::from_column_slice(&k1[..N_MAIN]),
-            Vect::from_column_slice(&k2[..N_MAIN]),
-        );
-        let d1 = jf * k1v;
-        let d2 = jf * k2v;
+        let d = jf * ks;
         let mut flows = [0.0; NF];
         for j in 0..NF {
-            let kf1 = r1.flows[j] + c * d1[j];
-            let kf2 = r2.flows[j] - 2.0 * kf1 + c * d2[j];
-            flows[j] = tau * (1.5 * kf1 + 0.5 * kf2);
+            flows[j] = 0.5 * tau * (r1.flows[j] + r2.flows[j] + c * d[j]);
         }
         Ok(Step { x: out, flows })
     }
