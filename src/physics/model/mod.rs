@@ -7,6 +7,8 @@
 //! computed against independently summed boundary flows.
 
 mod balance;
+#[cfg(feature = "diffsol")]
+mod diffsol_cmp;
 mod flows;
 mod memo;
 pub mod solver;
@@ -50,6 +52,16 @@ pub enum Integrator {
     /// plain method kept as the solver's test oracle (stable only for steps below the
     /// fastest time constant; walls need heat capacity).
     Rk4,
+    /// diffsol's variable-order BDF (`diffsol_cmp.rs`; the solver comparison, only with the
+    /// `diffsol` feature).
+    #[cfg(feature = "diffsol")]
+    DiffsolBdf,
+    /// diffsol's TR-BDF2 (ESDIRK, order 2).
+    #[cfg(feature = "diffsol")]
+    DiffsolTrBdf2,
+    /// diffsol's ESDIRK34 (order 3).
+    #[cfg(feature = "diffsol")]
+    DiffsolEsdirk34,
 }
 
 /// How the model is integrated (config `[sim]` without the step).
@@ -327,6 +339,8 @@ pub struct Model {
     /// Sun on the surfaces for the sun of `sun_t_s` and a heading (radians): on a straight
     /// road it changes when the sun is moved, every `SUN_REFRESH_S`.
     solar_memo: Option<(f64, Solar)>,
+    #[cfg(feature = "diffsol")]
+    diffsol: diffsol_cmp::Slot,
 }
 
 impl Model {
@@ -385,6 +399,8 @@ impl Model {
             lag_body: 1.0,
             h_cache: HCache::new(),
             solar_memo: None,
+            #[cfg(feature = "diffsol")]
+            diffsol: diffsol_cmp::Slot::default(),
         };
         // Actuators start where the controls are (the engine was not just switched on).
         let c = balance::commands_at(&m.params, &m.d, &m.state);
@@ -423,6 +439,10 @@ impl Model {
         self.solar_memo = None;
         self.solver.tol = self.params.solver.tol;
         self.solver.invalidate();
+        #[cfg(feature = "diffsol")]
+        {
+            self.diffsol = diffsol_cmp::Slot::default();
+        }
         Ok(())
     }
 
@@ -613,6 +633,47 @@ impl Model {
         }
     }
 
+    /// One piece by diffsol (the solver comparison): the solver made at the first piece and
+    /// after a setting changed, the model's parts handed over each piece.
+    #[cfg(feature = "diffsol")]
+    fn diffsol_piece(
+        &mut self,
+        x: &[f64; NX],
+        mass: &[f64; N_MAIN],
+        e1: &Eval,
+        ka: &Kinematics,
+        kb: &Kinematics,
+        dt: f64,
+    ) -> Result<(solver::Step, u64), String> {
+        let method = self.params.solver.integrator;
+        if self.diffsol.0.is_none() {
+            let ctx = diffsol_cmp::Ctx::new(
+                self.params.clone(),
+                self.d.clone(),
+                self.state,
+                self.solar_memo.clone(),
+                self.h_cache.clone(),
+            );
+            let m = diffsol_cmp::full_mass(mass, &e1.blocks);
+            let st = diffsol_cmp::Stepper::new(method, ctx, x, ka.t_s, m, self.params.solver.tol)?;
+            self.diffsol.0 = Some(st);
+        }
+        let st = self.diffsol.0.as_mut().expect("made above");
+        {
+            let mut c = st.ctx.borrow_mut();
+            c.p.clone_from(&self.params);
+            c.d.clone_from(&self.d);
+            c.st = self.state;
+            c.memo.clone_from(&self.solar_memo);
+            (c.k0, c.k1, c.dt) = (*ka, *kb, dt);
+        }
+        let (xe, flows) = st.piece(x)?;
+        let (steps, rejected, setups) = st.stats;
+        let s = &mut self.solver.stats;
+        (s.steps, s.rejected, s.jacobians, s.factorisations) = (steps, rejected, setups, setups);
+        Ok((solver::Step { x: xe, flows }, steps))
+    }
+
     /// The gearbox: searched only when the speed leaves the current gear's band.
     #[inline(always)]
     fn shift(&mut self, speed_mps: f64) {
@@ -715,6 +776,21 @@ impl Model {
                         }
                     };
                     (step, tau)
+                }
+                #[cfg(feature = "diffsol")]
+                Integrator::DiffsolBdf
+                | Integrator::DiffsolTrBdf2
+                | Integrator::DiffsolEsdirk34 => {
+                    let (step, steps) = self.diffsol_piece(
+                        &x,
+                        &mass,
+                        &e1,
+                        &ka,
+                        &kin_at(s0 + remaining),
+                        remaining,
+                    )?;
+                    let _ = steps;
+                    (step, remaining)
                 }
                 Integrator::Rk4 => {
                     let tau = remaining;
