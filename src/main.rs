@@ -54,7 +54,17 @@ enum Cmd {
 }
 
 fn main() -> ExitCode {
-    let result = match Cli::parse().cmd {
+    cabin::output::stdio::guard_standard_streams();
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        // `--help` and `--version` print to standard output: closed, that is a write error.
+        Err(e) if e.use_stderr() || !cabin::output::stdio::stdout_closed() => e.exit(),
+        Err(_) => {
+            warn("error: write error: standard output: Bad file descriptor (os error 9)");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.cmd {
         None => cmd::tui::run_default(),
         Some(Cmd::Tui(a)) => cmd::tui::run(a),
         Some(Cmd::Play(a)) => cmd::play::run(a),
@@ -75,7 +85,7 @@ fn main() -> ExitCode {
         // status is the one a process killed by SIGPIPE has.
         Err(Fail::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
         Err(Fail::Stdout(e)) => {
-            warn(&format!("error: standard output: {e}"));
+            warn(&format!("error: write error: standard output: {e}"));
             ExitCode::from(2)
         }
     }

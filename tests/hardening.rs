@@ -556,3 +556,174 @@ fn a_config_recording_cannot_leave_the_output_folder() {
     }
     assert!(!d.join("x.rrd").exists());
 }
+
+/// `args` run with standard output closed (`cabin … >&-`): its status and standard error.
+fn with_stdout_closed(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String) {
+    let o = std::process::Command::new("sh")
+        .current_dir(dir)
+        .arg("-c")
+        .arg("exec \"$0\" \"$@\" >&-")
+        .arg(env!("CARGO_BIN_EXE_cabin"))
+        .args(args)
+        .output()
+        .unwrap();
+    (o.status.code(), stderr(&o))
+}
+
+/// Item 7: with standard output closed (`>&-`) a command that prints reports a write error
+/// and exits nonzero, as GNU tools do (`ls >&-`: "write error: Bad file descriptor"); before,
+/// it exited 0 having printed nothing. A file cabin opens never takes the closed stream's
+/// place: the trace gets the trace, not the table. `>/dev/null` is no error.
+#[test]
+#[cfg(target_os = "linux")]
+fn a_closed_stdout_is_a_write_error() {
+    let d = tmp("stdout-closed");
+    for args in [
+        &["keys"][..],
+        &["cycles"],
+        &["--version"],
+        &["play", "--cycle", "us06", "--out", "t.csv"],
+        &["sweep", "--cycle", "us06", "-q"],
+    ] {
+        let (code, err) = with_stdout_closed(&d, args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("write error: standard output: Bad file descriptor"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let t = fs::read_to_string(d.join("t.csv")).unwrap();
+    assert!(t.starts_with("time_s,"), "{}", &t[..t.len().min(200)]);
+    // US06 at 1 Hz: 601 rows and the header, nothing else.
+    assert_eq!(t.lines().count(), 602);
+    // Nothing to print: nothing to fail.
+    let (code, err) = with_stdout_closed(&d, &["play", "--cycle", "us06", "-q"]);
+    assert_eq!(code, Some(0), "{err}");
+    let o = crate::common::command(&d, &["keys"])
+        .stdout(fs::File::create("/dev/null").unwrap())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+/// A tmpfs of `kb` KiB mounted at a fresh directory for the test's life (root only: `None`
+/// elsewhere, and the caller says so).
+struct SmallDisk(std::path::PathBuf);
+
+impl SmallDisk {
+    fn mount(name: &str, kb: usize) -> Option<SmallDisk> {
+        let d = tmp(name).join("disk");
+        fs::create_dir_all(&d).unwrap();
+        let ok = std::process::Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={kb}k"), "tmpfs"])
+            .arg(&d)
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        ok.then_some(SmallDisk(d))
+    }
+
+    /// Fill what is left with one file.
+    fn fill(&self) {
+        use std::io::Write;
+        let mut f = fs::File::create(self.0.join("filler")).unwrap();
+        let block = [0u8; 4096];
+        while f.write_all(&block).is_ok() {}
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// Item 7: after ENOSPC no output is left half-written: compare's figures are each whole or
+/// absent (no truncated PNG), a merge keeps the previous merged file (no 0-byte file), a
+/// Parquet conversion leaves no `x.parquet.tmp`; each failure says "No space left" and exits
+/// 2. Needs a small tmpfs, so root (as CI runs); elsewhere it says it did not run.
+#[test]
+#[cfg(target_os = "linux")]
+fn a_full_disk_leaves_nothing_half_written() {
+    let Some(disk) = SmallDisk::mount("enospc", 192) else {
+        eprintln!("a_full_disk_leaves_nothing_half_written: not run (mounting a tmpfs needs root)");
+        return;
+    };
+    let d = disk.0.parent().unwrap().to_path_buf();
+    fs::write(d.join("c.csv"), "time_s,speed_mps\n0,0\n10,5\n20,0\n").unwrap();
+    let no_tmp = |dir: &std::path::Path| {
+        for e in fs::read_dir(dir).unwrap() {
+            let n = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!n.ends_with(".tmp"), "{n} left in {}", dir.display());
+        }
+    };
+    // compare: the traces fit, the figures do not all.
+    let o = cabin(
+        &d,
+        &[
+            "compare",
+            "--cycle",
+            "c.csv",
+            "--a",
+            "",
+            "--b",
+            "hvac.ac=false",
+            "--out",
+            "disk/cmp",
+        ],
+    );
+    fails_with(&o, &["No space left"]);
+    let cmp = disk.0.join("cmp");
+    no_tmp(&cmp);
+    for e in fs::read_dir(&cmp).unwrap() {
+        let p = e.unwrap().path();
+        let b = fs::read(&p).unwrap();
+        match p.extension().and_then(|e| e.to_str()) {
+            // A PNG ends with its IEND chunk (PNG spec §11.2.5): type and its fixed CRC.
+            Some("png") => assert!(b.ends_with(b"IEND\xaeB`\x82"), "{} cut", p.display()),
+            Some("svg") => assert!(b.ends_with(b"</svg>\n"), "{} cut", p.display()),
+            Some("json") => {
+                serde_json::from_slice::<serde_json::Value>(&b).unwrap();
+            }
+            _ => {}
+        }
+    }
+    fs::remove_dir_all(&cmp).unwrap();
+    // merge: the previous merged file is kept whole.
+    let o = cabin(
+        &d,
+        &["sweep", "--cycle", "c.csv", "--out", "disk/s.csv", "-q"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cabin(&d, &["sweep", "merge", "disk/s.csv", "--out", "disk/m.csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let merged = fs::read(disk.0.join("m.csv")).unwrap();
+    disk.fill();
+    let o = cabin(&d, &["sweep", "merge", "disk/s.csv", "--out", "disk/m.csv"]);
+    fails_with(
+        &o,
+        &["disk/m.csv", "No space left", "the file is as it was"],
+    );
+    assert_eq!(fs::read(disk.0.join("m.csv")).unwrap(), merged);
+    no_tmp(&disk.0);
+    #[cfg(feature = "parquet")]
+    {
+        // The journal is whole (resumed: nothing to run), its Parquet file does not fit.
+        fs::remove_file(disk.0.join("filler")).unwrap();
+        let o = cabin(
+            &d,
+            &["sweep", "--cycle", "c.csv", "--out", "disk/x.parquet", "-q"],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        fs::remove_file(disk.0.join("x.parquet")).unwrap();
+        disk.fill();
+        let o = cabin(
+            &d,
+            &["sweep", "--cycle", "c.csv", "--out", "disk/x.parquet", "-q"],
+        );
+        fails_with(&o, &["x.parquet", "No space left"]);
+        assert!(!disk.0.join("x.parquet").exists());
+        no_tmp(&disk.0);
+    }
+}

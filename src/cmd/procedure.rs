@@ -34,7 +34,9 @@ pub fn run(a: ProcedureArgs) -> Result<ExitCode, Fail> {
     let r = crate::procedure::run_procedure(&a.name, &cfg.config, &cfg.sets)?;
     if let Some(path) = a.json {
         let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
-        std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+        crate::output::paths::write_whole("--json", &path, |w| {
+            std::io::Write::write_all(w, (text + "\n").as_bytes())
+        })?;
     }
     out(&crate::procedure::table(&r))?;
     Ok(ExitCode::SUCCESS)

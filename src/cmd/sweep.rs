@@ -103,7 +103,9 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, Fail> {
             use sweep_plot::PlotOptions;
             crate::output::paths::check(&[("FILE", file.as_path())], &[("--out", to.as_path())])?;
             let svg = sweep_plot::figure(&file, &PlotOptions { x, y, by })?;
-            std::fs::write(&to, svg).map_err(|e| format!("--out {}: {e}", to.display()))?;
+            crate::output::paths::write_whole("--out", &to, |w| {
+                std::io::Write::write_all(w, svg.as_bytes())
+            })?;
             warn(&format!("wrote {}", to.display()));
             Ok(ExitCode::SUCCESS)
         }

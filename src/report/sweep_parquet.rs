@@ -132,9 +132,25 @@ pub fn csv_to_parquet(_csv: &Path, out: &Path) -> Result<usize, String> {
 }
 
 /// Write the sweep CSV `csv` as the Parquet file `out` (through `out` + `.tmp`, renamed when
-/// whole, so `out` is never a half-written file). Returns the rows written.
+/// whole, so `out` is never a half-written file; a failure — a full disk — removes the
+/// temporary file, so nothing half-written is left beside it either). Returns the rows
+/// written.
 #[cfg(feature = "parquet")]
 pub fn csv_to_parquet(csv: &Path, out: &Path) -> Result<usize, String> {
+    let tmp = {
+        let mut s = out.as_os_str().to_os_string();
+        s.push(".tmp");
+        PathBuf::from(s)
+    };
+    let r = write_parquet(csv, out, &tmp);
+    if r.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    r
+}
+
+#[cfg(feature = "parquet")]
+fn write_parquet(csv: &Path, out: &Path, tmp: &Path) -> Result<usize, String> {
     let shown = csv.display().to_string();
     // Pass 1: the header and each column's type.
     let mut it = lines(csv)?;
@@ -168,12 +184,7 @@ pub fn csv_to_parquet(csv: &Path, out: &Path) -> Result<usize, String> {
         .collect();
     // Pass 2: row groups.
     let schema = schema(&names, &kinds).map_err(|e| format!("{}: {e}", out.display()))?;
-    let tmp = {
-        let mut s = out.as_os_str().to_os_string();
-        s.push(".tmp");
-        PathBuf::from(s)
-    };
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("--out {}: {e}", tmp.display()))?;
+    let file = std::fs::File::create(tmp).map_err(|e| format!("--out {}: {e}", tmp.display()))?;
     let props = WriterProperties::builder()
         .set_created_by(format!("cabin {}", env!("CARGO_PKG_VERSION")))
         .set_key_value_metadata(Some(vec![KeyValue::new(
@@ -217,7 +228,7 @@ pub fn csv_to_parquet(csv: &Path, out: &Path) -> Result<usize, String> {
     if written != rows {
         return Err(format!("{shown}: changed while it was written as Parquet"));
     }
-    std::fs::rename(&tmp, out).map_err(|e| format!("--out {}: {e}", out.display()))?;
+    std::fs::rename(tmp, out).map_err(|e| format!("--out {}: {e}", out.display()))?;
     Ok(rows)
 }
 

@@ -226,10 +226,14 @@ pub(super) fn figure_files(variants: &[Variant]) -> Vec<String> {
 }
 
 pub(super) fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Result<(), String> {
-    let w = |name: &str, text: &str| {
-        let p = dir.join(name);
-        std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
+    // Each file whole or not at all (a full disk leaves no truncated figure or page: the
+    // error names the file, and what was there before stays).
+    let put = |name: &str, bytes: &[u8]| {
+        crate::output::paths::write_whole("--out", &dir.join(name), |w| {
+            std::io::Write::write_all(w, bytes)
+        })
     };
+    let w = |name: &str, text: &str| put(name, text.as_bytes());
     // summary.json: the variants' summaries and the table.
     let mut json = serde_json::json!({
         "cycle": cycle,
@@ -255,8 +259,7 @@ pub(super) fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Res
     for (file, _, svg) in &figures {
         w(file, svg)?;
         let png = crate::report::svg::to_png(svg)?;
-        let p = dir.join(file.replace(".svg", ".png"));
-        std::fs::write(&p, png).map_err(|e| format!("{}: {e}", p.display()))?;
+        put(&file.replace(".svg", ".png"), &png)?;
     }
     w("report.html", &report_html(cycle, res, &figures))?;
     Ok(())
