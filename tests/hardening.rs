@@ -727,3 +727,45 @@ fn a_full_disk_leaves_nothing_half_written() {
         no_tmp(&disk.0);
     }
 }
+
+/// Item 2 / 11: cabin air pushed past its boiling point by extreme weather (55 °C outside,
+/// saturated, at the lowest pressure allowed, 50 kPa, where water boils at 81.3 °C — Wagner &
+/// Pruss, IAPWS-95 — with the cabin started at 90 °C) ran to NaN with exit 0; the solver's
+/// bound check now stops it: exit 2, the message names the state and the time, and the
+/// summary is marked incomplete.
+#[test]
+fn boiling_cabin_air_is_stopped_by_the_solvers_bound_check() {
+    let d = tmp("boil");
+    let o = cabin(
+        &d,
+        &[
+            "play",
+            "--cycle",
+            "udds",
+            "-q",
+            "--set",
+            "ambient.t_c=55",
+            "--set",
+            "ambient.rh=1",
+            "--set",
+            "ambient.p_pa=50000",
+            "--set",
+            "cabin.t_init_c=90",
+            "--summary",
+            "s.json",
+            "--out",
+            "t.csv",
+        ],
+    );
+    fails_with(&o, &["solver: cabin air", "out of physical range at t = "]);
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+    assert!(
+        s["incomplete"]
+            .as_str()
+            .is_some_and(|m| m.contains("solver")),
+        "{s}"
+    );
+    let t = fs::read_to_string(d.join("t.csv")).unwrap();
+    assert!(!t.contains("NaN") && !t.contains("inf"), "{t}");
+}
