@@ -330,3 +330,45 @@ fn a_recorded_session_replays_itself() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 23, item 10: `kill -HUP` from another shell while the terminal stays (a tmux pane):
+/// cabin ends with 129 and leaves the terminal as it found it — not raw (`icanon`, `echo` in
+/// `stty -a`), the cursor shown, the alternate screen left. (Before, the pane stayed raw,
+/// `-icanon -echo`, with the cursor hidden on the alternate screen.)
+#[test]
+fn a_hang_up_with_the_terminal_still_there_restores_it() {
+    let dir = std::env::temp_dir().join(format!("cabin-tmux-hup-tty-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let t = Tmux::new(
+        "hup-tty",
+        &format!(
+            "cd {} && {} tui --cycle udds 2>err.txt; echo CABIN-EXITED-$?; stty -a > stty.txt; \
+             sleep 30",
+            dir.display(),
+            bin()
+        ),
+    );
+    t.wait("the workbench", |s| s.contains("heat balance"));
+    let pid = t.cabin_pid();
+    Command::new("kill").args(["-HUP", &pid]).status().unwrap();
+    t.wait("the exit", |s| s.contains("CABIN-EXITED-129"));
+    assert_eq!(t.format("#{alternate_on}"), "0", "alternate screen left");
+    assert_eq!(t.format("#{cursor_flag}"), "1", "cursor shown again");
+    let start = Instant::now();
+    while !std::fs::read_to_string(dir.join("stty.txt")).is_ok_and(|s| s.contains("icanon")) {
+        assert!(start.elapsed() < Duration::from_secs(10), "no stty -a");
+        sleep(Duration::from_millis(100));
+    }
+    let stty = std::fs::read_to_string(dir.join("stty.txt")).unwrap();
+    let words: Vec<&str> = stty.split_whitespace().collect();
+    for w in ["icanon", "echo"] {
+        assert!(
+            words.contains(&w),
+            "`{w}` not set, raw mode left on: {stty}"
+        );
+    }
+    let err = std::fs::read_to_string(dir.join("err.txt")).unwrap_or_default();
+    assert!(!err.contains("panicked"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

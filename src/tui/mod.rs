@@ -37,8 +37,9 @@ pub struct TuiOptions {
 }
 
 /// Run the workbench until the user quits or `stop` is set (SIGTERM, SIGHUP). The trace and
-/// the recording are flushed on every way out; the terminal is restored, except after a
-/// hang-up, when nothing is written to it (it is gone; `stop` then says SIGHUP).
+/// the recording are flushed on every way out; the terminal is restored, after a hang-up too
+/// when it is still there, without blocking ([`restore_after_hangup`]; `stop` then says
+/// SIGHUP).
 pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
     let cfg = crate::run::build_config_in(&opts.configs, opts.climate.as_deref(), &opts.sets)?;
     let keys = Keymap::new(&cfg.tui.keys)?;
@@ -134,9 +135,11 @@ pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
         stop.request(Stop::SIGHUP);
     }
     if stop.hung_up() {
-        // Its drop would show the cursor on the dead terminal and, failing, print (and
-        // panic) on a dead stderr: it is not dropped. The process ends soon after.
+        // Its drop would show the cursor through stdout, which blocks on a terminal that no
+        // longer reads, and, failing, print (and panic) on a dead stderr: it is not dropped.
+        // The terminal is put back without waiting on it; the process ends soon after.
         std::mem::forget(terminal);
+        restore_after_hangup();
     } else {
         let _ = terminal.show_cursor();
         drop(terminal);
@@ -151,6 +154,41 @@ pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
     match result {
         Ok(r) => r.map(|_| ()).and(closed),
         Err(panic) => std::panic::resume_unwind(panic),
+    }
+}
+
+/// After SIGHUP the terminal may still be there (`kill -HUP` from another shell, a tmux pane
+/// that stays) or gone (an SSH drop): put it back as far as it takes it, never waiting on it.
+/// Raw mode off is a `tcsetattr(TCSANOW)`, which writes nothing; the cursor shown and the
+/// alternate screen left go through a fresh non-blocking descriptor of /dev/tty (an open file
+/// description of its own, so the shell's stays blocking), for at most 100 ms; every error
+/// is ignored, so a dead terminal neither hangs nor panics the exit.
+fn restore_after_hangup() {
+    let _ = ratatui::crossterm::terminal::disable_raw_mode();
+    #[cfg(unix)]
+    {
+        use std::io::{ErrorKind, Write};
+        use std::os::unix::fs::OpenOptionsExt;
+        let Ok(mut tty) = std::fs::OpenOptions::new()
+            .write(true)
+            .custom_flags(libc::O_NONBLOCK | libc::O_NOCTTY)
+            .open("/dev/tty")
+        else {
+            return;
+        };
+        // Show the cursor (DECTCEM), leave the alternate screen (xterm 1049).
+        let mut rest: &[u8] = b"\x1b[?25h\x1b[?1049l";
+        let until = Instant::now() + Duration::from_millis(100);
+        while !rest.is_empty() && Instant::now() < until {
+            match tty.write(rest) {
+                Ok(0) => break,
+                Ok(n) => rest = &rest[n..],
+                Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::Interrupted) => {
+                    std::thread::sleep(Duration::from_millis(5))
+                }
+                Err(_) => break,
+            }
+        }
     }
 }
 
