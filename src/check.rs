@@ -16,15 +16,6 @@ pub fn check_range(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
     }
 }
 
-/// The bounds a [`check_range`] error names (`… (allowed LO to HI)`, perhaps followed by
-/// the reason for them), for listings that show what the checks take (`cabin keys`) without
-/// a copy of their numbers.
-pub fn allowed_range(msg: &str) -> Option<(f64, f64)> {
-    let rest = &msg[msg.rfind("(allowed ")? + "(allowed ".len()..];
-    let (lo, hi) = rest[..rest.find(')')?].split_once(" to ")?;
-    Some((lo.parse().ok()?, hi.parse().ok()?))
-}
-
 /// 1-based line of a byte offset.
 pub fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())]
@@ -187,22 +178,6 @@ fn table_at(text: &str, offset: usize) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_range_error_names_bounds_that_read_back() {
-        for (lo, hi) in [
-            (0.0, 1.0),
-            (-40.0, 55.0),
-            (1e-4, 0.5),
-            (50_000.0, 110_000.0),
-        ] {
-            let e = check_range("a.b", hi * 2.0 + 1.0, lo, hi).unwrap_err();
-            assert_eq!(allowed_range(&e), Some((lo, hi)), "{e}");
-        }
-        assert_eq!(allowed_range("a.b = x: expected a number"), None);
-        let reasoned = "a.b = 0.01 is out of range (allowed 2 to 3600): too fast for the step";
-        assert_eq!(allowed_range(reasoned), Some((2.0, 3600.0)));
-    }
 
     #[test]
     fn message_numbers_stay_short() {

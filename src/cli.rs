@@ -2,14 +2,13 @@
 //! its unit, what it allows and its default (`cabin keys`); the climate presets and the
 //! procedures; and what `--set` does in each command.
 //!
-//! Nothing here is a copy that could drift: the keys are the defaults' own (and the optional
-//! ones the config knows), a range is what the checks answer for a value far outside it, a
-//! choice what the config answers for an unknown word, a unit follows the key's name (units
-//! are in the names), a note is the shipped config.toml's comment on that key.
+//! Nothing here is a copy that could drift: the keys, their ranges, choices and meanings are
+//! the key tables' (`config::key_rows`), which the checks read too; a unit follows the key's
+//! name (units are in the names); a default is the defaults' own.
 
-use crate::config::{Config, ConfigBuilder, DEFAULT_CONFIG_TOML, OPTIONAL_KEYS, flatten};
+use crate::config::{Config, RowKind, flatten, joint_rows, key_rows};
+use crate::schema::Lim;
 use std::fmt::Write;
-use toml::Value;
 
 /// `--set`'s help for each command: where its values go among the command's own settings.
 pub mod set_help {
@@ -118,291 +117,74 @@ impl std::fmt::Display for Allowed {
     }
 }
 
-/// Units by the suffix of a key's last part, the longest suffix that matches winning.
-const UNITS: [(&str, &str); 42] = [
-    ("c", "°C"),
-    ("k", "K"),
-    ("s", "s"),
-    ("h", "h"),
-    ("deg", "°"),
-    ("kmh", "km/h"),
-    ("mps", "m/s"),
-    ("m_s", "m/s"),
-    ("mps2", "m/s²"),
-    ("deg_per_mps2", "°/(m/s²)"),
-    ("m", "m"),
-    ("m2", "m²"),
-    ("m3", "m³"),
-    ("m2_s", "m²/s"),
-    ("kg", "kg"),
-    ("kg_s", "kg/s"),
-    ("kg_m3", "kg/m³"),
-    ("kg_l", "kg/L"),
-    ("g_s", "g/s"),
-    ("g_m2", "g/m²"),
-    ("w", "W"),
-    ("w_k", "W/K"),
-    ("w_kg", "W/kg"),
-    ("w_m2", "W/m²"),
-    ("w_m2k", "W/(m²·K)"),
-    ("w_mk", "W/(m·K)"),
-    ("j_k", "J/K"),
-    ("j_kg", "J/kg"),
-    ("j_kgk", "J/(kg·K)"),
-    ("pa", "Pa"),
-    ("ppm", "ppm"),
-    ("hz", "Hz"),
-    ("rpm", "rpm"),
-    ("per_k", "1/K"),
-    ("per_k_s", "1/(K·s)"),
-    ("m_per_kn", "m/kN"),
-    ("tenths", "tenths"),
-    ("pct", "%"),
-    ("met", "met"),
-    ("kwh", "kWh"),
-    ("l", "L"),
-    ("kn", "kN"),
-];
-
-/// A key's unit from its name: `t_c` °C, `fan_kg_s` kg/s, `work_met` met; "" without one.
-pub fn unit_of(key: &str) -> &'static str {
-    let leaf = key.rsplit('.').next().unwrap_or(key);
-    UNITS
-        .iter()
-        .filter(|(suffix, _)| {
-            leaf == *suffix
-                || leaf
-                    .strip_suffix(suffix)
-                    .is_some_and(|head| head.ends_with('_'))
-        })
-        .max_by_key(|(suffix, _)| suffix.len())
-        .map(|(_, u)| *u)
-        .unwrap_or("")
-}
-
-/// A config from the defaults with `sets` (`KEY=VALUE`) over them, as `--set` builds it.
-fn try_build(sets: &[(&str, &Value)]) -> Result<Config, String> {
-    let mut b = ConfigBuilder::new();
-    for (k, v) in sets {
-        b.set(&format!("{k}={v}"))?;
-    }
-    b.build()
-}
-
-/// The range the checks give for `key` (with `others` set too), from the error for a value
-/// far above any (a whole number for a key that takes one).
-fn range_of(key: &str, others: &[(&str, &Value)]) -> Option<(f64, f64)> {
-    let huge = [Value::Float(1e300), Value::Integer(i64::from(u32::MAX))];
-    huge.iter().find_map(|h| {
-        let mut sets = others.to_vec();
-        sets.push((key, h));
-        let e = try_build(&sets).err()?;
-        // Only an error about this key says its range (another's would name that one).
-        let own = &e[e.find(&format!("{key} = "))?..];
-        crate::check::allowed_range(own)
-    })
-}
-
-/// Words in backticks after "expected" in a config error: the choices serde lists.
-fn choices(e: &str) -> Vec<String> {
-    let Some(i) = e.find("expected") else {
-        return Vec::new();
-    };
-    e[i..]
-        .split('`')
-        .skip(1)
-        .step_by(2)
-        .map(str::to_string)
-        .collect()
-}
-
-/// What `key` takes, found by asking the config as `--set` would; a number's range with
-/// fixed bounds here (see [`follows`]).
-fn allowed_of(key: &str, default: Option<&Value>) -> Allowed {
-    match default {
-        Some(Value::Boolean(_)) => Allowed::Bool,
-        Some(Value::Array(_)) => Allowed::List,
-        Some(Value::String(_)) => {
-            let probe = Value::String("?".into());
-            match try_build(&[(key, &probe)]) {
-                Ok(_) => Allowed::Text("text".into()),
-                Err(e) => {
-                    let words = choices(&e);
-                    if words.is_empty() {
-                        // A check of its own: its words say what it takes.
-                        let hint = e.rsplit(": ").next().unwrap_or(&e);
-                        Allowed::Text(hint.strip_prefix("expected ").unwrap_or(hint).into())
-                    } else {
-                        Allowed::OneOf(words)
-                    }
-                }
-            }
-        }
-        _ => match range_of(key, &[]) {
-            Some((lo, hi)) => Allowed::Range {
-                lo: Bound::Fixed(lo),
-                hi: Bound::Fixed(hi),
-            },
-            None => Allowed::Number,
-        },
-    }
-}
-
-/// A number key as [`follows`] moves it: its default and its own range.
-struct Movable {
-    key: String,
-    unit: &'static str,
-    default: f64,
-    range: (f64, f64),
-}
-
-impl Movable {
-    /// Its value nudged inward from its default by a millionth: inside its own range, and
-    /// too little to trip another key's check that its default only just passes.
-    fn moved(&self) -> f64 {
-        let step = 1e-6 * (self.default.abs() + 1e-3);
-        if self.default + step <= self.range.1 {
-            self.default + step
-        } else {
-            self.default - step
-        }
-    }
-}
-
-/// The bounds of `key`'s range that are another key's value (`hvac.fan_kg_s` up to
-/// `hvac.fan_max_kg_s`, `control.fan_full_dt_k` from `control.fan_low_dt_k` + 0.1): moving
-/// that key moves the bound by as much. The candidates are the keys of the same unit (of
-/// the same section when unitless); nudged all at once first, one by one only when a
-/// bound moves.
-fn follows(key: &str, (lo, hi): (f64, f64), movable: &[Movable]) -> (Bound, Bound) {
-    let unit = unit_of(key);
-    let section = |k: &str| k.rsplit_once('.').map(|s| s.0).unwrap_or("").to_string();
-    let candidates: Vec<(&Movable, Value)> = movable
-        .iter()
-        .filter(|m| m.key != key && m.unit == unit)
-        .filter(|m| !unit.is_empty() || section(&m.key) == section(key))
-        .map(|m| (m, Value::Float(m.moved())))
-        .filter(|(m, v)| v.as_float() != Some(m.default))
-        .collect();
-    let all: Vec<(&str, &Value)> = candidates
-        .iter()
-        .map(|(m, v)| (m.key.as_str(), v))
-        .collect();
-    let fixed = (Bound::Fixed(lo), Bound::Fixed(hi));
-    if all.is_empty() || range_of(key, &all) == Some((lo, hi)) {
-        return fixed;
-    }
-    let (mut low, mut high) = fixed;
-    for (m, v) in &candidates {
-        let Some((lo2, hi2)) = range_of(key, &[(m.key.as_str(), v)]) else {
-            continue;
-        };
-        let moved = m.moved();
-        let follow = |was: f64, now: f64| {
-            let offset = was - m.default;
-            let offset = if offset.abs() <= 1e-12 * (1.0 + was.abs()) {
-                0.0
-            } else {
-                offset
-            };
-            let tracks = (now - (moved + offset)).abs() <= 1e-3 * (moved - m.default).abs();
-            (now != was && tracks).then(|| Bound::Key {
-                key: m.key.clone(),
-                offset,
-                value: was,
-            })
-        };
-        if let Some(b) = follow(lo, lo2) {
-            low = b;
-        }
-        if let Some(b) = follow(hi, hi2) {
-            high = b;
-        }
-    }
-    (low, high)
-}
-
-/// The comment config.toml gives each key (on its line, or on a commented-out line for a
-/// key without a default).
-fn notes() -> Vec<(String, String)> {
-    let mut section = String::new();
-    let mut out = Vec::new();
-    for raw in DEFAULT_CONFIG_TOML.lines() {
-        let line = raw.trim();
-        if let Some(head) = line.strip_prefix('[') {
-            // `[sun]   # a comment`
-            section = head.split(']').next().unwrap_or("").trim().to_string();
-            continue;
-        }
-        let line = line.strip_prefix('#').map(str::trim).unwrap_or(line);
-        let Some((k, rest)) = line.split_once('=') else {
-            continue;
-        };
-        let k = k.trim();
-        if k.is_empty() || k.contains(' ') {
-            continue;
-        }
-        let note = rest.split_once('#').map(|n| n.1.trim()).unwrap_or("");
-        let full = if section.is_empty() {
-            k.to_string()
-        } else {
-            format!("{section}.{k}")
-        };
-        out.push((full, note.to_string()));
-    }
-    out
-}
+pub use crate::schema::unit_of;
 
 /// Every key a config file and `--set` take (but the two open families, `tui.keys.ACTION`
 /// and `climates.NAME.KEY`, which [`listing`] describes), in the shipped config.toml's
-/// order.
+/// order, as the key tables declare them ([`crate::config::key_rows`]).
 pub fn keys() -> Vec<Key> {
     let mut defaults = Vec::new();
     flatten("", &Config::default_table(), &mut defaults);
-    defaults.retain(|(k, _)| !k.starts_with("climates.") && !k.starts_with("tui.keys."));
-    let mut names: Vec<(String, Option<Value>)> = defaults
+    key_rows()
         .into_iter()
-        .map(|(k, v)| (k, Some(v)))
-        .chain(OPTIONAL_KEYS.iter().map(|k| (k.to_string(), None)))
-        .collect();
-    let notes = notes();
-    let place = |k: &str| notes.iter().position(|(n, _)| n == k).unwrap_or(usize::MAX);
-    names.sort_by_key(|(k, _)| place(k));
-    let mut keys: Vec<Key> = names
-        .into_iter()
-        .map(|(key, default)| Key {
-            unit: unit_of(&key),
-            allowed: allowed_of(&key, default.as_ref()),
-            default: default.as_ref().map(Value::to_string),
-            note: notes
+        .map(|r| {
+            let default = defaults
                 .iter()
-                .find(|(k, _)| *k == key)
-                .map(|(_, n)| n.clone())
-                .unwrap_or_default(),
-            key,
+                .find(|(k, _)| *k == r.key)
+                .map(|(_, v)| v.to_string());
+            let bound = |l: Lim, value: f64| match l {
+                Lim::At(v) => Bound::Fixed(v),
+                Lim::Key { key, plus } => Bound::Key {
+                    key: key.to_string(),
+                    offset: plus,
+                    value,
+                },
+            };
+            let allowed = match r.kind {
+                RowKind::Num { lo, hi, at, .. } => Allowed::Range {
+                    lo: bound(lo, at.0),
+                    hi: bound(hi, at.1),
+                },
+                RowKind::Bool => Allowed::Bool,
+                RowKind::Choice(w) => Allowed::OneOf(w.iter().map(|w| w.to_string()).collect()),
+                RowKind::List(_) => Allowed::List,
+                RowKind::Text(t) => Allowed::Text(t.to_string()),
+            };
+            Key {
+                unit: r.unit,
+                allowed,
+                default,
+                note: r.meaning.to_string(),
+                key: r.key,
+            }
         })
-        .collect();
-    // The bounds that follow other keys, among the numbers with a default and a range.
-    let movable: Vec<Movable> = keys
-        .iter()
-        .filter_map(|k| match (&k.allowed, k.default.as_deref()) {
-            // Whole numbers (a day, a count) are not moved by halves.
-            (Allowed::Range { lo, hi }, Some(d)) if d.parse::<i64>().is_err() => Some(Movable {
-                key: k.key.clone(),
-                unit: k.unit,
-                default: d.parse().ok()?,
-                range: (lo.value(), hi.value()),
-            }),
-            _ => None,
-        })
-        .collect();
-    for k in &mut keys {
-        if let Allowed::Range { lo, hi } = &k.allowed {
-            let (lo, hi) = follows(&k.key, (lo.value(), hi.value()), &movable);
-            k.allowed = Allowed::Range { lo, hi };
+        .collect()
+}
+
+/// The constraints between keys, as `cabin keys` lists them: each bound that is another key
+/// (`hvac.fan_kg_s ≤ hvac.fan_max_kg_s`), then the joint rules; with the keys each reads.
+pub fn constraints() -> Vec<(Vec<String>, String)> {
+    let mut out = Vec::new();
+    for r in key_rows() {
+        let RowKind::Num { lo, hi, .. } = r.kind else {
+            continue;
+        };
+        for (l, sign) in [(lo, '≥'), (hi, '≤')] {
+            if let Lim::Key { key, plus } = l {
+                let plus = match plus {
+                    0.0 => String::new(),
+                    d if d > 0.0 => format!(" + {d}"),
+                    d => format!(" − {}", -d),
+                };
+                out.push((
+                    vec![r.key.clone(), key.to_string()],
+                    format!("{} {sign} {key}{plus}", r.key),
+                ));
+            }
         }
     }
-    keys
+    out.extend(joint_rows());
+    out
 }
 
 /// `cabin keys [PREFIX]`: the keys (those starting with `prefix`), then the climates and
@@ -458,6 +240,21 @@ pub fn listing(prefix: Option<&str>) -> String {
             let _ = writeln!(o, "      {note}");
         }
     }
+    let rules: Vec<String> = constraints()
+        .into_iter()
+        .filter(|(keys, _)| prefix.is_none_or(|p| keys.iter().any(|k| k.starts_with(p))))
+        .map(|(_, rule)| rule)
+        .collect();
+    if !rules.is_empty() {
+        let _ = writeln!(
+            o,
+            "\nConstraints between keys, checked before a run (an error names the key you set \
+             and what to change):"
+        );
+        for r in rules {
+            let _ = writeln!(o, "    {r}");
+        }
+    }
     if prefix.is_none_or(|p| "tui.keys".starts_with(p) || p.starts_with("tui.keys")) {
         let actions: Vec<&str> = crate::tui::keymap::TABLE.iter().map(|t| t.1).collect();
         let _ = writeln!(
@@ -495,6 +292,51 @@ pub fn listing(prefix: Option<&str>) -> String {
                 p.drive
             );
         }
+    }
+    o
+}
+
+/// docs/keys.md: every key as a Markdown table (key, default, unit, allowed, meaning), then
+/// the constraints between keys, from the same tables as `cabin keys` (a test holds the file
+/// to it; `CABIN_BLESS=1` rewrites it).
+pub fn markdown() -> String {
+    let mut o = String::from(
+        "# Keys\n\nEvery key a config file (`[section] key = value`) and `--set KEY=VALUE` \
+         take, generated from the key tables (`src/physics/params.rs` for the model, \
+         `src/engine.rs` for the run, `src/config.rs` for the application) that the checks, \
+         `cabin keys` and the workbench's dials read. A bound may be another key's value \
+         (its value with the defaults in brackets). Do not edit by hand: \
+         `CABIN_BLESS=1 cargo test --release --no-default-features keys::` rewrites it.\n",
+    );
+    let cell = |s: &str| s.replace('|', "\\|");
+    let mut section = None;
+    for k in keys() {
+        let sec = k
+            .key
+            .rsplit_once('.')
+            .map(|s| s.0)
+            .unwrap_or("")
+            .to_string();
+        if section.as_ref() != Some(&sec) {
+            let _ = write!(
+                o,
+                "\n## [{sec}]\n\n| key | default | unit | allowed | meaning |\n|---|---|---|---|---|\n"
+            );
+            section = Some(sec);
+        }
+        let _ = writeln!(
+            o,
+            "| `{}` | {} | {} | {} | {} |",
+            k.key,
+            cell(k.default.as_deref().unwrap_or("none (derived)")),
+            k.unit,
+            cell(&k.allowed.to_string()),
+            cell(&k.note)
+        );
+    }
+    o.push_str("\n## Constraints between keys\n\nChecked before a run; an error names the key you set and what to change.\n\n");
+    for (_, rule) in constraints() {
+        let _ = writeln!(o, "- {rule}");
     }
     o
 }

@@ -3,7 +3,7 @@
 //!
 //! The shipped `config.toml` documents the defaults and parses to exactly `Config::default()`.
 
-use crate::check::{check_range, read_text, toml_error};
+use crate::check::{read_text, toml_error};
 use crate::cycle::route::RouteParams;
 use crate::engine::RunParams;
 use crate::physics::ModelParams;
@@ -23,7 +23,9 @@ use crate::physics::sun::SunParams;
 use crate::physics::surface::Surfaces;
 use crate::physics::vehicle::VehicleParams;
 use crate::physics::ventilation::VentilationParams;
+use crate::schema::{Joint, Lim, Schema, Type, num, other};
 use serde::{Deserialize, Serialize};
+use std::sync::LazyLock;
 use toml::{Table, Value};
 
 /// The documented defaults, embedded so the binary runs anywhere.
@@ -211,14 +213,191 @@ impl Default for Config {
     }
 }
 
+/// The application's keys that are neither the model's nor the run's: the Rerun mirror.
+pub fn keys() -> &'static Schema<Config> {
+    static KEYS: LazyLock<Schema<Config>> = LazyLock::new(|| {
+        Schema::new(
+            vec![
+                other(
+                    "rerun.mode",
+                    Type::Text("off, save[=FILE.rrd], serve[=ADDR], connect[=URL] or spawn"),
+                    "the Rerun viewer: off, save to a file, serve, connect or spawn",
+                ),
+                num(
+                    "rerun.rate_hz",
+                    |c: &Config| c.rerun.rate_hz,
+                    0.1,
+                    1000.0,
+                    "frames per simulated second (pose; signals at most once a step)",
+                ),
+                num(
+                    "rerun.trail_segment_s",
+                    |c: &Config| c.rerun.trail_segment_s,
+                    0.1,
+                    3600.0,
+                    "trajectory line-strip segments, simulated s",
+                ),
+                num(
+                    "rerun.force_m_per_kn",
+                    |c: &Config| c.rerun.force_m_per_kn,
+                    0.0,
+                    10.0,
+                    "wheel-force arrow length, m per kN",
+                ),
+            ],
+            vec![Joint {
+                keys: vec!["rerun.mode".into()],
+                rule: "rerun.mode: one of the modes above".into(),
+                check: Box::new(|c: &Config, _: &dyn Fn(&str) -> bool| c.rerun.validate()),
+            }],
+        )
+    });
+    &KEYS
+}
+
+/// Every key's row in the shipped config.toml's order: the run's ([`crate::engine::keys`]),
+/// the model's ([`crate::physics::keys`]) and the application's ([`keys`]), each declared
+/// once there.
+pub fn key_rows() -> Vec<Row> {
+    let mut rows: Vec<Row> = crate::engine::keys()
+        .specs
+        .iter()
+        .map(|s| Row::of(s, &Config::default().run_params()))
+        .chain(
+            crate::physics::keys()
+                .specs
+                .iter()
+                .map(|s| Row::of(s, &ModelParams::default())),
+        )
+        .chain(keys().specs.iter().map(|s| Row::of(s, &Config::default())))
+        .collect();
+    let place = order_in_config_toml();
+    rows.sort_by_key(|r| place.get(r.key.as_str()).copied().unwrap_or(usize::MAX));
+    rows
+}
+
+/// The joint constraints of all three tables: the keys each reads and its rule.
+pub fn joint_rows() -> Vec<(Vec<String>, String)> {
+    fn of<P>(s: &Schema<P>) -> impl Iterator<Item = (Vec<String>, String)> + '_ {
+        s.joints.iter().map(|j| (j.keys.clone(), j.rule.clone()))
+    }
+    of(crate::engine::keys())
+        .chain(of(crate::physics::keys()))
+        .chain(of(keys()))
+        .collect()
+}
+
+/// One key as the listings show it: its type and range with the bounds that are keys at
+/// their values in the defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub key: String,
+    pub unit: &'static str,
+    pub meaning: &'static str,
+    pub kind: RowKind,
+}
+
+/// A row's type.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RowKind {
+    Num {
+        lo: Lim,
+        hi: Lim,
+        /// The bounds with the defaults.
+        at: (f64, f64),
+        whole: bool,
+        /// The key has no default (absent: derived).
+        optional: bool,
+    },
+    Bool,
+    Choice(&'static [&'static str]),
+    List(&'static str),
+    Text(&'static str),
+}
+
+impl Row {
+    fn of<P>(s: &crate::schema::Spec<P>, defaults: &P) -> Row {
+        let kind = match &s.ty {
+            Type::Num {
+                get, lo, hi, whole, ..
+            } => RowKind::Num {
+                lo: *lo,
+                hi: *hi,
+                at: range_at(s),
+                whole: *whole,
+                optional: get(defaults).is_none(),
+            },
+            Type::Bool => RowKind::Bool,
+            Type::Choice(w) => RowKind::Choice(w),
+            Type::List(w) => RowKind::List(w),
+            Type::Text(w) => RowKind::Text(w),
+        };
+        Row {
+            key: s.key.clone(),
+            unit: s.unit(),
+            meaning: s.meaning,
+            kind,
+        }
+    }
+}
+
+/// A row's range with the defaults: its key bounds at the defaults' values (looked up in
+/// whichever table declares them).
+fn range_at<P>(s: &crate::schema::Spec<P>) -> (f64, f64) {
+    let Type::Num { lo, hi, .. } = &s.ty else {
+        return (f64::NAN, f64::NAN);
+    };
+    let d = Config::default();
+    let run = d.run_params();
+    let at = |l: &Lim| match *l {
+        Lim::At(v) => v,
+        Lim::Key { key, plus } => {
+            crate::engine::keys()
+                .value(&run, key)
+                .or_else(|| crate::physics::keys().value(&run.model, key))
+                .or_else(|| keys().value(&d, key))
+                .unwrap_or(f64::NAN)
+                + plus
+        }
+    };
+    (at(lo), at(hi))
+}
+
+/// Where each key stands in the shipped config.toml (its line, or its commented-out line for
+/// a key without a default), for listings in the file's order.
+fn order_in_config_toml() -> std::collections::HashMap<String, usize> {
+    let mut section = String::new();
+    let mut out = std::collections::HashMap::new();
+    for raw in DEFAULT_CONFIG_TOML.lines() {
+        let line = raw.trim();
+        if let Some(head) = line.strip_prefix('[') {
+            section = head.split(']').next().unwrap_or("").trim().to_string();
+            continue;
+        }
+        let line = line.strip_prefix('#').map(str::trim).unwrap_or(line);
+        let Some((k, _)) = line.split_once('=') else {
+            continue;
+        };
+        let k = k.trim();
+        if k.is_empty() || k.contains(' ') {
+            continue;
+        }
+        let n = out.len();
+        out.entry(format!("{section}.{k}")).or_insert(n);
+    }
+    out
+}
+
 impl Config {
     pub fn validate(&self) -> Result<(), String> {
-        check_range("sim.dt_s", self.sim.dt_s, 0.001, 1.0)?;
-        check_range("sim.tol", self.sim.tol, 1e-7, 0.1)?;
-        self.model_params().validate()?;
-        self.rerun.validate()?;
-        self.route.validate()?;
-        self.weather.validate()
+        self.validate_set(&|_| false)
+    }
+
+    /// Every range and joint constraint of the three tables, naming among the keys a
+    /// constraint reads the one `set` says the user set.
+    pub fn validate_set(&self, set: &dyn Fn(&str) -> bool) -> Result<(), String> {
+        self.run_params().validate_set(set)?;
+        keys().check(self, set)
     }
 
     /// What the model takes of the config: its parameters, without the application's.
@@ -359,7 +538,8 @@ impl ConfigBuilder {
                 }
                 e.message().to_string()
             })?;
-        cfg.validate().map_err(|msg| {
+        let set = |k: &str| self.origins.iter().any(|(o, _, _)| o == k);
+        cfg.validate_set(&set).map_err(|msg| {
             let key = msg.split(' ').next().unwrap_or("");
             if self.origins.iter().any(|(k, _, _)| k == key) {
                 format!("{}: {msg}", self.origin(key))

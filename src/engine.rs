@@ -14,10 +14,11 @@ use crate::physics::outdoor::Outdoor;
 use crate::physics::psychro;
 use crate::physics::vehicle::Powertrain;
 use crate::physics::{fmax, fmin};
+use crate::schema::{Joint, Schema, Type, num, other};
 use crate::settings::Setting;
 use crate::weather::{Weather, WeatherParams};
 use serde::Serialize;
-use std::sync::Arc;
+use std::sync::{Arc, LazyLock};
 
 /// Everything a consumer shows or writes at one instant (the start of the last step).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -289,12 +290,68 @@ pub struct RunParams {
 }
 
 impl RunParams {
+    /// Every range and joint constraint of [`keys`] and of the model's keys; the first
+    /// failure names its key.
     pub fn validate(&self) -> Result<(), String> {
-        crate::check::check_range("sim.dt_s", self.dt_s, 0.001, 1.0)?;
-        self.model.validate()?;
-        self.route.validate()?;
-        self.weather.validate()
+        self.validate_set(&|_| false)
     }
+
+    /// [`validate`](Self::validate), naming among the keys a constraint reads the one `set`
+    /// says the user set.
+    pub fn validate_set(&self, set: &dyn Fn(&str) -> bool) -> Result<(), String> {
+        keys().check(self, set)?;
+        self.model.validate_set(set)
+    }
+}
+
+/// The keys of a run that are not the model's: the step, the route and the weather file.
+pub fn keys() -> &'static Schema<RunParams> {
+    static KEYS: LazyLock<Schema<RunParams>> = LazyLock::new(|| {
+        Schema::new(
+            vec![
+                num(
+                    "sim.dt_s",
+                    |r: &RunParams| r.dt_s,
+                    0.001,
+                    1.0,
+                    "engine step, s: no solver step is longer (0.001..1)",
+                ),
+                other(
+                    "route.kind",
+                    Type::Choice(&["straight", "track"]),
+                    "a straight road or a track",
+                ),
+                num(
+                    "route.heading_deg",
+                    |r: &RunParams| r.route.heading_deg,
+                    -360.0,
+                    360.0,
+                    "straight road, degrees CCW from east",
+                ),
+                other(
+                    "route.track",
+                    Type::Text("text"),
+                    "track: `lap` or a track file",
+                ),
+                other(
+                    "weather.file",
+                    Type::Text("text"),
+                    "EPW (.epw) or NREL TMY3 CSV; \"\" = none: [ambient], the wind and the sun as set",
+                ),
+                other(
+                    "weather.start",
+                    Type::Text("write MM-DDTHH:MM, e.g. 07-21T14:00 (local standard time)"),
+                    "where the run starts in the file's year, MM-DDTHH:MM local standard time",
+                ),
+            ],
+            vec![Joint {
+                keys: vec!["weather.start".into()],
+                rule: "weather.start: MM-DDTHH:MM, a day of the year and a time in it".into(),
+                check: Box::new(|r: &RunParams, _: &dyn Fn(&str) -> bool| r.weather.validate()),
+            }],
+        )
+    });
+    &KEYS
 }
 
 /// How often the engine gives the model the weather of the moment, simulated s: as often as

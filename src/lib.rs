@@ -16,6 +16,7 @@ pub mod play;
 pub mod procedure;
 pub mod report;
 pub mod run;
+pub mod schema;
 pub mod script;
 pub mod settings;
 pub mod stop;

@@ -204,3 +204,79 @@ proptest! {
         prop_assert!(r.is_ok(), "{}: {}", sets.join(" "), r.unwrap_err());
     }
 }
+
+/// Every key of the table with the values it allows: a range's ends with the defaults and
+/// points inside, each choice, both booleans (lists and free text are left out).
+fn allowed_values() -> Vec<(String, Vec<String>)> {
+    keys()
+        .into_iter()
+        .filter_map(|k| {
+            let vals: Vec<String> = match &k.allowed {
+                Allowed::Range { lo, hi } => {
+                    let whole = k
+                        .default
+                        .as_deref()
+                        .is_some_and(|d| d.parse::<i64>().is_ok());
+                    [0.0, 0.1, 0.5, 0.9, 1.0]
+                        .iter()
+                        .map(|u| shown(inside(lo.value(), hi.value(), *u), whole))
+                        .collect()
+                }
+                Allowed::OneOf(w) => w.iter().map(|w| format!("\"{w}\"")).collect(),
+                Allowed::Bool => vec!["true".into(), "false".into()],
+                _ => return None,
+            };
+            Some((k.key, vals))
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Issue 23, item 3: two keys of the table at values each allows, on a hot or a cold day
+    /// (the first 600 s of UDDS): a run that stays physical with a finite summary, or a
+    /// one-line refusal that names one of the keys set. Catches a pair the checks let through
+    /// that the model cannot honour (the boiling air of `cabin.t_init_c = 100` at
+    /// `ambient.p_pa = 50000`), and an error that names a key nobody set (`hvac.cop_min = 20`
+    /// answered about `hvac.cop_max`).
+    #[test]
+    fn pairs_of_allowed_values_run_or_are_refused_by_name(
+        a in any::<prop::sample::Index>(),
+        b in any::<prop::sample::Index>(),
+        va in any::<prop::sample::Index>(),
+        vb in any::<prop::sample::Index>(),
+        hot: bool,
+    ) {
+        let table = allowed_values();
+        let (ka, xa) = &table[a.index(table.len())];
+        let (kb, xb) = &table[b.index(table.len())];
+        let sets = vec![
+            format!("{ka}={}", xa[va.index(xa.len())]),
+            format!("{kb}={}", xb[vb.index(xb.len())]),
+        ];
+        let case = if hot { &HOT[..] } else { &COLD[..] };
+        match engine(case, &sets, &first_600_s()) {
+            Err(e) => {
+                // `--set KEY=V: message`, the message about a key that was set.
+                let set_keys: Vec<&str> = case
+                    .iter()
+                    .copied()
+                    .chain(sets.iter().map(String::as_str))
+                    .map(|s| s.split('=').next().unwrap())
+                    .collect();
+                let named = e.split(": ").nth(1).and_then(|m| m.split(' ').next());
+                prop_assert!(
+                    e.starts_with("--set ") && named.is_some_and(|k| set_keys.contains(&k)),
+                    "{}: {e}",
+                    sets.join(" ")
+                );
+                prop_assert!(!e.contains('\n') && !e.contains("NaN"), "{e}");
+            }
+            Ok(engine) => {
+                let r = run_checked(engine);
+                prop_assert!(r.is_ok(), "{}: {}", sets.join(" "), r.unwrap_err());
+            }
+        }
+    }
+}

@@ -215,3 +215,168 @@ fn set_help_says_where_each_command_puts_it() {
     }
     assert_eq!(set_help("validate"), "");
 }
+
+/// Issue 23, item 3, through the real binary: pairs of values each allowed that cannot run
+/// together are refused before the run (exit 2, nothing written), by the key the user set and
+/// with what to change; and `cabin keys` lists these constraints. Before, `cabin.t_init_c`
+/// above the boiling point at a low `ambient.p_pa` started a run that failed, and
+/// `--set hvac.cop_min=20` was answered "hvac.cop_max = 6 is out of range (allowed 20 to 20)".
+#[test]
+fn joint_constraints_are_listed_and_name_the_key_set() {
+    let d = tmp("joint");
+    let cases: [(&[&str], &[&str]); 6] = [
+        (
+            &["cabin.t_init_c=90", "ambient.p_pa=50000"],
+            &[
+                "--set cabin.t_init_c=90: cabin.t_init_c = 90",
+                "81.3 °C",
+                "below 81.3",
+            ],
+        ),
+        (
+            &["ambient.p_pa=50000", "cabin.t_init_c=100"],
+            &[
+                "cabin.t_init_c = 100 is out of range (allowed -50 to 99)",
+                "boiling",
+            ],
+        ),
+        (
+            &["hvac.cop_min=20"],
+            &[
+                "--set hvac.cop_min=20: hvac.cop_min = 20 is too high",
+                "at most 6",
+            ],
+        ),
+        (
+            &["hvac.fan_max_kg_s=0.05"],
+            &[
+                "--set hvac.fan_max_kg_s=0.05: hvac.fan_max_kg_s",
+                "at least 0.06",
+            ],
+        ),
+        (
+            &["surfaces.windshield.transmissivity=0.8"],
+            &["windshield.transmissivity = 0.8", "at most 0.7"],
+        ),
+        (
+            &["hvac.fan_kg_s=0.2"],
+            &["hvac.fan_kg_s = 0.2 is out of range (allowed 0 to hvac.fan_max_kg_s (0.15))"],
+        ),
+    ];
+    for (sets, wanted) in cases {
+        let out = d.join("t.csv");
+        let mut args = vec![
+            "play",
+            "--cycle",
+            "lap",
+            "-q",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = cabin(&d, &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{sets:?}: {err}");
+        for w in wanted {
+            assert!(err.contains(w), "{sets:?}: wanted {w:?} in {err}");
+        }
+        assert!(
+            !err.contains("allowed 20 to 20") && err.lines().count() == 1,
+            "{err}"
+        );
+        assert!(!out.exists(), "{sets:?} wrote the trace");
+    }
+    // A value set in a config file is named with its file and line.
+    let cfg = d.join("c.toml");
+    std::fs::write(&cfg, "[hvac]\ncop_min = 20.0\n").unwrap();
+    let o = cabin(
+        &d,
+        &[
+            "play",
+            "--cycle",
+            "lap",
+            "-q",
+            "--config",
+            cfg.to_str().unwrap(),
+        ],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("c.toml: line 2: hvac.cop_min = 20 is too high"),
+        "{err}"
+    );
+    // The listing says so before anyone tries.
+    let o = cabin(&d, &["keys"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    for rule in [
+        "hvac.fan_kg_s ≤ hvac.fan_max_kg_s",
+        "hvac.cop_max ≥ hvac.cop_min",
+        "control.fan_full_dt_k ≥ control.fan_low_dt_k + 0.1",
+        "surfaces.windshield.absorptivity + transmissivity at most 1",
+        "cabin.t_init_c below the boiling point of water at ambient.p_pa",
+    ] {
+        assert!(text.contains(rule), "{rule}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A bound that is another key's value follows that key: with that key moved so as to widen
+/// the range, a value beyond the old bound but inside the new one is taken, and one beyond
+/// the new bound refused. Catches a table row whose bound names a key the check does not
+/// read, and a getter that reads another field than its key's.
+#[test]
+fn a_bound_that_is_a_key_moves_with_it() {
+    let mut moved = 0;
+    for k in cabin::cli::keys() {
+        let Allowed::Range { lo, hi } = &k.allowed else {
+            continue;
+        };
+        for (b, low) in [(lo, true), (hi, false)] {
+            let cabin::cli::Bound::Key { key, offset, value } = b else {
+                continue;
+            };
+            // Outward: down for a lower bound, up for an upper one.
+            let out = if low { -1.0 } else { 1.0 };
+            let d = (value.abs() * 0.1).max(0.01);
+            let build = |v: f64| {
+                let mut c = ConfigBuilder::new();
+                c.set(&format!("{key}={:e}", value - offset + out * d))
+                    .unwrap();
+                c.set(&format!("{}={v:e}", k.key)).unwrap();
+                c.build()
+            };
+            // (Unless a third key's constraint refuses it: then that key is named.)
+            if let Err(e) = build(value + out * d / 2.0) {
+                let third = e
+                    .split([' ', ',', ';', '(', ')', '=', ':'])
+                    .any(|w| w.contains('.') && w != k.key && w != key && w.contains('_'));
+                assert!(third, "{}: {e}", k.key);
+            }
+            let e = build(value + out * d * 1.5).unwrap_err();
+            assert!(
+                e.contains(&k.key) && e.contains(key.as_str()),
+                "{}: {e}",
+                k.key
+            );
+            moved += 1;
+        }
+    }
+    assert!(moved >= 8, "{moved}");
+}
+
+/// docs/keys.md is the key tables' (a regression pin of the generated text: rewritten with
+/// `CABIN_BLESS=1` when a key changes).
+#[test]
+fn the_docs_key_table_is_the_tables() {
+    let want = cabin::cli::markdown();
+    if std::env::var_os("CABIN_BLESS").is_some() {
+        std::fs::write("docs/keys.md", &want).unwrap();
+    }
+    let have = std::fs::read_to_string("docs/keys.md").unwrap_or_default();
+    assert!(
+        have == want,
+        "docs/keys.md is not what the key tables say: CABIN_BLESS=1 rewrites it"
+    );
+}

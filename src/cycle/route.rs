@@ -36,12 +36,6 @@ impl Default for RouteParams {
     }
 }
 
-impl RouteParams {
-    pub fn validate(&self) -> Result<(), String> {
-        crate::check::check_range("route.heading_deg", self.heading_deg, -360.0, 360.0)
-    }
-}
-
 #[derive(Debug, Clone, PartialEq)]
 pub enum Route {
     /// A straight road; the heading's sine and cosine are kept (the pose is asked every step).

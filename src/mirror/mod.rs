@@ -55,14 +55,12 @@ impl Default for RerunParams {
 }
 
 impl RerunParams {
+    /// The mode is one the mirror knows (its numbers' ranges are in `config::keys`).
     pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
         self.mode
             .parse::<Mode>()
-            .map_err(|e| format!("rerun.mode = {:?}: {e}", self.mode))?;
-        r("rerun.rate_hz", self.rate_hz, 0.1, 1000.0)?;
-        r("rerun.trail_segment_s", self.trail_segment_s, 0.1, 3600.0)?;
-        r("rerun.force_m_per_kn", self.force_m_per_kn, 0.0, 10.0)
+            .map(|_| ())
+            .map_err(|e| format!("rerun.mode = {:?}: {e}", self.mode))
     }
 }
 

@@ -36,25 +36,6 @@ impl Default for CabinParams {
     }
 }
 
-impl CabinParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("cabin.volume_m3", self.volume_m3, 0.5, 50.0)?;
-        if let Some(t) = self.t_init_c {
-            r("cabin.t_init_c", t, -50.0, 100.0)?;
-        }
-        r("cabin.interior_mass_kg", self.interior_mass_kg, 0.1, 2000.0)?;
-        r(
-            "cabin.interior_cp_j_kgk",
-            self.interior_cp_j_kgk,
-            100.0,
-            5000.0,
-        )?;
-        r("cabin.interior_area_m2", self.interior_area_m2, 0.0, 100.0)?;
-        r("cabin.h_in_w_m2k", self.h_in_w_m2k, 0.5, 200.0)
-    }
-}
-
 /// The outside air.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -77,16 +58,6 @@ impl Default for AmbientParams {
             p_pa: 101_325.0,
             co2_ppm: 400.0,
         }
-    }
-}
-
-impl AmbientParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("ambient.t_c", self.t_c, -40.0, 55.0)?;
-        r("ambient.rh", self.rh, 0.0, 1.0)?;
-        r("ambient.p_pa", self.p_pa, 50_000.0, 110_000.0)?;
-        r("ambient.co2_ppm", self.co2_ppm, 0.0, 5000.0)
     }
 }
 

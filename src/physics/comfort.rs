@@ -41,20 +41,6 @@ impl Default for ComfortParams {
 }
 
 impl ComfortParams {
-    /// The ranges are ISO 7730's for the occupant's own inputs; the cabin's temperatures may
-    /// leave the standard's range (see [`Pmv::in_iso_range`]).
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("comfort.met", self.met, 0.8, 4.0)?;
-        r("comfort.work_met", self.work_met, 0.0, self.met)?;
-        if let Some(clo) = self.clo {
-            r("comfort.clo", clo, 0.0, 2.0)?;
-        }
-        r("comfort.air_speed_m_s", self.air_speed_m_s, 0.0, 1.0)
-    }
-}
-
-impl ComfortParams {
     /// The clothing worn at an ambient of `t_amb_c`: the configured value, or the ambient's.
     pub fn clo_at(&self, t_amb_c: f64) -> f64 {
         self.clo.unwrap_or_else(|| clo_from_outdoor(t_amb_c))
@@ -429,15 +415,5 @@ mod tests {
         assert!((c.t_op_c - 24.5).abs() < 1e-12 && c.t_mrt_c == 25.5 && c.in_iso_range);
         let bad = assess(f64::NAN, 25.0, 1000.0, 30.0, &p);
         assert!(bad.pmv.is_nan() && bad.ppd_pct.is_nan() && !bad.in_iso_range);
-    }
-
-    #[test]
-    fn default_params_validate_and_ranges_bite() {
-        assert!(ComfortParams::default().validate().is_ok());
-        let bad = ComfortParams {
-            clo: Some(2.5),
-            ..Default::default()
-        };
-        assert!(bad.validate().unwrap_err().contains("comfort.clo"));
     }
 }

@@ -41,18 +41,6 @@ impl Default for CondensationParams {
 }
 
 impl CondensationParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("condensation.lewis", self.lewis, 0.5, 1.5)?;
-        r(
-            "condensation.fog_film_g_m2",
-            self.fog_film_g_m2,
-            0.0,
-            1000.0,
-        )?;
-        r("condensation.risk_margin_k", self.risk_margin_k, 0.0, 20.0)
-    }
-
     /// Mass-transfer coefficient from a convection coefficient, kg/(m² s) per kg/kg:
     /// `g = h / (c_p,moist Le^⅔)`.
     pub fn g_kg_m2s(&self, h_w_m2k: f64, w_air: f64) -> f64 {
@@ -196,15 +184,5 @@ mod tests {
         let thin = glass_flux_kg_s(w, 15.0, 1.0, 6.0, 1e-4, P, &p);
         assert!((thin - 0.2 * wet.m_dot_kg_s).abs() < 1e-15);
         assert_eq!(glass_flux_kg_s(w, 15.0, 1.0, 6.0, 0.0, P, &p), 0.0);
-    }
-
-    #[test]
-    fn default_params_validate() {
-        assert!(CondensationParams::default().validate().is_ok());
-        let bad = CondensationParams {
-            lewis: 0.0,
-            ..Default::default()
-        };
-        assert!(bad.validate().unwrap_err().contains("condensation.lewis"));
     }
 }

@@ -127,68 +127,6 @@ impl Default for ControlParams {
     }
 }
 
-impl ControlParams {
-    pub fn validate(&self, fan_hw_max: f64) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("control.setpoint_c", self.setpoint_c, 10.0, 35.0)?;
-        r("control.kp_per_k", self.kp_per_k, 0.0, 100.0)?;
-        r("control.ki_per_k_s", self.ki_per_k_s, 0.0, 10.0)?;
-        r("control.ambient_gain", self.ambient_gain, 0.0, 5.0)?;
-        r("control.discharge_min_c", self.discharge_min_c, -20.0, 40.0)?;
-        r(
-            "control.discharge_max_c",
-            self.discharge_max_c,
-            self.discharge_min_c,
-            100.0,
-        )?;
-        r("control.fan_min_kg_s", self.fan_min_kg_s, 0.0, fan_hw_max)?;
-        r(
-            "control.fan_max_kg_s",
-            self.fan_max_kg_s,
-            self.fan_min_kg_s,
-            fan_hw_max,
-        )?;
-        r("control.fan_low_dt_k", self.fan_low_dt_k, 0.0, 50.0)?;
-        r(
-            "control.fan_full_dt_k",
-            self.fan_full_dt_k,
-            self.fan_low_dt_k + 0.1,
-            100.0,
-        )?;
-        r(
-            "control.fan_full_heat_dt_k",
-            self.fan_full_heat_dt_k,
-            self.fan_low_dt_k + 0.1,
-            100.0,
-        )?;
-        r("control.blower_warm_c", self.blower_warm_c, 20.0, 100.0)?;
-        r("control.ac_lockout_c", self.ac_lockout_c, -40.0, 40.0)?;
-        r("control.cool_deadband_k", self.cool_deadband_k, 0.0, 20.0)?;
-        r("control.rh_max", self.rh_max, 0.1, 1.0)?;
-        r("control.fog_margin_k", self.fog_margin_k, 0.0, 20.0)?;
-        r(
-            "control.auto_recirc_above_k",
-            self.auto_recirc_above_k,
-            -1.0,
-            50.0,
-        )?;
-        r(
-            "control.auto_recirc_below_k",
-            self.auto_recirc_below_k,
-            -1.0,
-            50.0,
-        )?;
-        r(
-            "control.cold_recirc_band_k",
-            self.cold_recirc_band_k,
-            0.1,
-            20.0,
-        )?;
-        r("control.pulldown_s", self.pulldown_s, 1.0, 1e5)?;
-        r("control.ideal_heat_max_w", self.ideal_heat_max_w, 0.0, 1e5)
-    }
-}
-
 /// What the controller asks of the loop this step. The loop consumes it as given; the
 /// evaporator's own physics decides how close its outlet gets to `t_evap_c`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

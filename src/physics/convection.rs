@@ -89,34 +89,6 @@ pub const THESIS_LENGTH_M: f64 = 1.0;
 pub const THESIS_RE_CRIT: f64 = 5e5;
 pub const THESIS_MIXED_A: f64 = 871.0;
 
-impl ConvectionParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("convection.h_const_w_m2k", self.h_const_w_m2k, 0.1, 500.0)?;
-        r("convection.wind_mps", self.wind_mps, 0.0, 50.0)?;
-        r("convection.wind_from_deg", self.wind_from_deg, 0.0, 360.0)?;
-        if let Some(l) = self.length_m {
-            r("convection.length_m", l, 0.05, 10.0)?;
-        }
-        r("convection.nu_m2_s", self.nu_m2_s, 1e-6, 1e-4)?;
-        r("convection.k_air_w_mk", self.k_air_w_mk, 0.01, 0.1)?;
-        r("convection.prandtl", self.prandtl, 0.5, 1.0)?;
-        r("convection.re_crit", self.re_crit, 1e4, 1e7)?;
-        r(
-            "convection.h_floor_thesis_w_m2k",
-            self.h_floor_thesis_w_m2k,
-            0.0,
-            50.0,
-        )?;
-        r(
-            "convection.h_natural_w_m2k",
-            self.h_natural_w_m2k,
-            0.0,
-            50.0,
-        )
-    }
-}
-
 /// The convection model's constants for a run: the plate length resolved, Pr^⅓ and the
 /// mixed-flow constant from `re_crit` computed once, the wind as a vector.
 #[derive(Debug, Clone, Copy, PartialEq)]

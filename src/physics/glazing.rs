@@ -25,13 +25,6 @@ impl Default for GlazingParams {
     }
 }
 
-impl GlazingParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("glazing.refractive_index", self.refractive_index, 1.2, 2.5)
-    }
-}
-
 /// Transmittance, reflectance and absorptance of one pane for a beam (they sum to 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaneOptics {

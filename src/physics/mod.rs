@@ -31,7 +31,7 @@ pub mod vehicle;
 pub mod ventilation;
 pub mod warm_pow;
 
-pub use params::ModelParams;
+pub use params::{ModelParams, keys};
 
 /// `a.max(b)` for numbers: one `maxsd` (`f64::max` also orders NaN, at three instructions
 /// in the step's hot path). Equal to it unless `b` is NaN.

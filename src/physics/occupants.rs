@@ -40,27 +40,6 @@ pub fn dubois_area_m2(mass_kg: f64, height_m: f64) -> f64 {
 }
 
 impl OccupantParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("occupants.count", self.count as f64, 0.0, 9.0)?;
-        r("occupants.mass_kg", self.mass_kg, 10.0, 250.0)?;
-        r("occupants.height_m", self.height_m, 0.5, 2.5)?;
-        r(
-            "occupants.met_driver_w_m2",
-            self.met_driver_w_m2,
-            0.0,
-            500.0,
-        )?;
-        r(
-            "occupants.met_passenger_w_m2",
-            self.met_passenger_w_m2,
-            0.0,
-            500.0,
-        )?;
-        r("occupants.moisture_g_s", self.moisture_g_s, 0.0, 1.0)?;
-        r("occupants.co2_g_s", self.co2_g_s, 0.0, 1.0)
-    }
-
     /// Total metabolic heat (sensible + latent), W.
     pub fn q_met_w(&self) -> f64 {
         if self.count == 0 {

@@ -58,33 +58,6 @@ impl Default for EngineParams {
     }
 }
 
-impl EngineParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        if let Some(t) = self.t_coolant_init_c {
-            r("engine.t_coolant_init_c", t, -50.0, 130.0)?;
-        }
-        r(
-            "engine.coolant_capacity_j_k",
-            self.coolant_capacity_j_k,
-            1e3,
-            1e7,
-        )?;
-        r("engine.thermostat_c", self.thermostat_c, 40.0, 130.0)?;
-        r("engine.radiator_w_k", self.radiator_w_k, 0.0, 1e5)?;
-        r("engine.coolant_fraction", self.coolant_fraction, 0.0, 1.0)?;
-        r("engine.idle_fuel_w", self.idle_fuel_w, 0.0, 1e5)?;
-        r("engine.eta_marginal", self.eta_marginal, 0.05, 0.6)?;
-        r("engine.lhv_j_kg", self.lhv_j_kg, 1e6, 1.5e8)?;
-        r("engine.fuel_density_kg_l", self.fuel_density_kg_l, 0.1, 1.5)?;
-        r("engine.alternator_eff", self.alternator_eff, 0.1, 1.0)?;
-        r("engine.exhaust_area_m2", self.exhaust_area_m2, 0.0, 10.0)?;
-        r("engine.exhaust_u_w_m2k", self.exhaust_u_w_m2k, 0.0, 100.0)?;
-        r("engine.engine_area_m2", self.engine_area_m2, 0.0, 10.0)?;
-        r("engine.engine_u_w_m2k", self.engine_u_w_m2k, 0.0, 100.0)
-    }
-}
-
 /// Exhaust gas temperature (Fayazbakhsh & Bahrami), °C.
 #[inline]
 pub fn t_exhaust_c(rpm: f64) -> f64 {

@@ -56,40 +56,6 @@ impl Default for RadiationParams {
 }
 
 impl RadiationParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r(
-            "radiation.sky_cover_tenths",
-            self.sky_cover_tenths,
-            0.0,
-            10.0,
-        )?;
-        r(
-            "radiation.emissivity_paint",
-            self.emissivity_paint,
-            0.0,
-            1.0,
-        )?;
-        r(
-            "radiation.emissivity_glass",
-            self.emissivity_glass,
-            0.0,
-            1.0,
-        )?;
-        r(
-            "radiation.emissivity_interior",
-            self.emissivity_interior,
-            0.0,
-            1.0,
-        )?;
-        r(
-            "radiation.t_ground_above_air_k",
-            self.t_ground_above_air_k,
-            -30.0,
-            60.0,
-        )
-    }
-
     /// Sky temperature for the parameters' model and cover, °C.
     pub fn t_sky_c(&self, t_air_c: f64, t_dew_c: f64) -> f64 {
         sky_temperature_c(self.sky_model, t_air_c, t_dew_c, self.sky_cover_tenths)
@@ -299,16 +265,5 @@ mod tests {
         // Parallel plates of paint (0.9) and glass (0.84): 1/(1/0.9 + 1/0.84 − 1) = 0.76829.
         assert!((emissivity_pair(0.9, 0.84, 1.0) - 0.768_293).abs() < 1e-6);
         assert!((emissivity_pair(0.9, 0.5, 0.0) - 0.9).abs() < 1e-15);
-    }
-
-    #[test]
-    fn default_params_validate() {
-        let p = RadiationParams::default();
-        assert!(p.validate().is_ok());
-        let bad = RadiationParams {
-            emissivity_glass: 1.2,
-            ..p
-        };
-        assert!(bad.validate().unwrap_err().contains("emissivity_glass"));
     }
 }

@@ -61,19 +61,6 @@ impl Default for SunParams {
 }
 
 impl SunParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("sun.latitude_deg", self.latitude_deg, -90.0, 90.0)?;
-        r("sun.longitude_deg", self.longitude_deg, -180.0, 180.0)?;
-        r("sun.utc_offset_h", self.utc_offset_h, -14.0, 14.0)?;
-        r("sun.day_of_year", self.day_of_year as f64, 1.0, 366.0)?;
-        r("sun.clock_time_h", self.clock_time_h, 0.0, 24.0)?;
-        r("sun.tau_b", self.tau_b, 0.1, 2.0)?;
-        r("sun.tau_d", self.tau_d, 0.5, 5.0)?;
-        r("sun.fixed_w_m2", self.fixed_w_m2, 0.0, 1500.0)?;
-        r("sun.ground_reflectance", self.ground_reflectance, 0.0, 1.0)
-    }
-
     /// The day's constants (declination, equation of time, E0, air-mass exponents).
     pub fn day(&self) -> SunDay {
         let n = self.day_of_year as f64;

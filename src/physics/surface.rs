@@ -197,48 +197,6 @@ impl Surfaces {
             &self.floor,
         ]
     }
-
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        for (name, s) in SURFACE_NAMES.iter().zip(self.as_array()) {
-            let k = |f: &str| format!("surfaces.{name}.{f}");
-            r(&k("area_m2"), s.area_m2, 0.0, 50.0)?;
-            r(&k("tilt_deg"), s.tilt_deg, 0.0, 180.0)?;
-            r(&k("thickness_m"), s.thickness_m, 1e-4, 0.5)?;
-            r(&k("k_w_mk"), s.k_w_mk, 1e-3, 500.0)?;
-            r(&k("mass_kg"), s.mass_kg, 0.0, 1000.0)?;
-            r(&k("cp_j_kgk"), s.cp_j_kgk, 100.0, 5000.0)?;
-            r(&k("absorptivity"), s.absorptivity, 0.0, 1.0)?;
-            r(&k("transmissivity"), s.transmissivity, 0.0, 1.0)?;
-            r(&k("outer_mass_fraction"), s.outer_mass_fraction, 0.01, 0.99)?;
-            r(
-                &format!("surfaces.{name}.absorptivity + transmissivity"),
-                s.absorptivity + s.transmissivity,
-                0.0,
-                1.0,
-            )?;
-        }
-        Ok(())
-    }
-}
-
-impl Surfaces {
-    /// Every glass's normal transmittance must be one a pane of the glazing's index can have
-    /// (below the clear pane's `(1 − r)/(1 + r)`, 0.917 at n = 1.526).
-    pub fn validate_optics(&self, g: &GlazingParams) -> Result<(), String> {
-        for (name, s) in SURFACE_NAMES.iter().zip(self.as_array()) {
-            if s.transmissivity > 0.0
-                && AngularGlass::new(g, s.transmissivity, s.absorptivity).is_none()
-            {
-                return Err(format!(
-                    "surfaces.{name}.transmissivity = {}: no pane of refractive index {} \
-                     transmits that much at normal incidence",
-                    s.transmissivity, g.refractive_index
-                ));
-            }
-        }
-        Ok(())
-    }
 }
 
 /// Per-surface constants derived once per run.

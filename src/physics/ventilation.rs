@@ -29,19 +29,6 @@ impl Default for VentilationParams {
 }
 
 impl VentilationParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("ventilation.leak_area_m2", self.leak_area_m2, 0.0, 0.1)?;
-        r("ventilation.leak_cd", self.leak_cd, 0.0, 1.0)?;
-        r("ventilation.leak_cp", self.leak_cp, 0.0, 1.0)?;
-        r(
-            "ventilation.infiltration_min_kg_s",
-            self.infiltration_min_kg_s,
-            0.0,
-            0.1,
-        )
-    }
-
     /// ṁ = ρ C_d A √(2 Δp / ρ) with Δp = c_p ½ρV²  ⇒  ρ C_d A √c_p V; kg/s.
     pub fn infiltration_kg_s(&self, rho_kg_m3: f64, air_speed_mps: f64) -> f64 {
         (self.leak_coefficient(rho_kg_m3) * air_speed_mps.abs()).max(self.infiltration_min_kg_s)

@@ -497,20 +497,27 @@ impl App {
     fn adjust(&mut self, c: Control, up: bool) {
         let cfg = self.engine.params();
         let sign = if up { 1.0 } else { -1.0 };
+        // Each dial stops at its key's range (the key table's, bounds that are keys included).
+        let clamp = |key: &str, v: f64| crate::physics::keys().clamp(cfg, key, v);
         let s = match c {
-            Control::AmbientT => Setting::AmbientT((cfg.ambient.t_c + sign).clamp(-40.0, 55.0)),
-            Control::AmbientRh => {
-                Setting::AmbientRh(round(cfg.ambient.rh + 0.05 * sign, 0.01).clamp(0.0, 1.0))
+            Control::AmbientT => Setting::AmbientT(clamp("ambient.t_c", cfg.ambient.t_c + sign)),
+            Control::AmbientRh => Setting::AmbientRh(clamp(
+                "ambient.rh",
+                round(cfg.ambient.rh + 0.05 * sign, 0.01),
+            )),
+            Control::Fan => Setting::Fan(clamp(
+                "hvac.fan_kg_s",
+                round(cfg.hvac.fan_kg_s + 0.01 * sign, 0.001),
+            )),
+            Control::Heat => {
+                Setting::Heat(clamp("hvac.heat", round(cfg.hvac.heat + 0.1 * sign, 0.01)))
             }
-            Control::Fan => Setting::Fan(
-                round(cfg.hvac.fan_kg_s + 0.01 * sign, 0.001).clamp(0.0, cfg.hvac.fan_max_kg_s),
-            ),
-            Control::Heat => Setting::Heat(round(cfg.hvac.heat + 0.1 * sign, 0.01).clamp(0.0, 1.0)),
             Control::Ac => Setting::Ac(!cfg.hvac.ac),
             Control::Recirc => Setting::Recirc(!cfg.hvac.recirc),
-            Control::Setpoint => {
-                Setting::Setpoint((cfg.control.setpoint_c + 0.5 * sign).clamp(10.0, 35.0))
-            }
+            Control::Setpoint => Setting::Setpoint(clamp(
+                "control.setpoint_c",
+                cfg.control.setpoint_c + 0.5 * sign,
+            )),
         };
         self.set(s);
     }

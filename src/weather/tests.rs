@@ -487,7 +487,11 @@ fn wind_and_sun_for_the_model() {
     );
     assert_eq!((s.day_of_year, s.clock_time_h), (202, 14.5));
     assert_eq!((s.tau_b, s.enabled), (base.tau_b, base.enabled));
-    assert!(s.validate().is_ok());
+    let p = crate::physics::ModelParams {
+        sun: s,
+        ..Default::default()
+    };
+    assert!(p.validate().is_ok());
 }
 
 /// The sun of a run on the Chicago file against pvlib 0.16.1's solar position (NREL SPA,

@@ -15,7 +15,8 @@ pub enum EvHeater {
     HeatPump,
 }
 
-/// The shortest time constant of the heater's capacity rise, s (see [`EvParams::validate`]).
+/// The shortest time constant of the heater's capacity rise, s (the range of `ev.ptc_tau_s`
+/// and `ev.heat_pump_tau_s` in `physics::keys`, with its reason).
 pub const MIN_CAPACITY_TAU_S: f64 = 2.0;
 
 /// Config section `[ev]` (battery-electric powertrain).
@@ -61,39 +62,6 @@ impl Default for EvParams {
 }
 
 impl EvParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("ev.t_supply_c", self.t_supply_c, 20.0, 120.0)?;
-        r("ev.heater_q_max_w", self.heater_q_max_w, 0.0, 1e5)?;
-        r("ev.loop_c_j_k", self.loop_c_j_k, 100.0, 1e7)?;
-        r("ev.loop_hold_tau_s", self.loop_hold_tau_s, 1.0, 3600.0)?;
-        // The capacity rise is integrated with the run's fixed step (sim.dt_s, up to 1 s) by
-        // an explicit method, which follows a first-order lag only when its time constant is
-        // longer than the step (Adams–Bashforth 2 diverges from τ < dt): 0.01 s with the
-        // default 0.1 s step grew without bound and panicked. Two seconds holds for every
-        // step the config allows.
-        let resolved = |k: &str, tau: f64| {
-            r(k, tau, MIN_CAPACITY_TAU_S, 3600.0).map_err(|e| {
-                format!("{e}: a faster rise is not followed by the fixed step (sim.dt_s up to 1 s)")
-            })
-        };
-        resolved("ev.ptc_tau_s", self.ptc_tau_s)?;
-        resolved("ev.heat_pump_tau_s", self.heat_pump_tau_s)?;
-        if self.heat_pump_cop.is_empty()
-            || self.heat_pump_cop.windows(2).any(|w| w[1][0] <= w[0][0])
-            || self
-                .heat_pump_cop
-                .iter()
-                .any(|p| !(p[1] >= 0.5 && p[1] <= 10.0 && p[0].is_finite()))
-        {
-            return Err(format!(
-                "ev.heat_pump_cop = {:?}: needs [t_c, cop] pairs ascending in t_c with 0.5 ≤ cop ≤ 10",
-                self.heat_pump_cop
-            ));
-        }
-        Ok(())
-    }
-
     /// COP of the heater at an ambient temperature (PTC: 1; heat pump: the table, clamped).
     pub fn cop(&self, t_amb_c: f64) -> f64 {
         match self.heater {
@@ -280,8 +248,11 @@ mod tests {
     /// step cannot follow are refused; a state that is not a number gives numbers.
     #[test]
     fn capacity_rise_faster_than_the_step_is_refused_and_never_panics() {
-        let with = |tau: f64| EvParams {
-            ptc_tau_s: tau,
+        let with = |tau: f64| crate::physics::ModelParams {
+            ev: EvParams {
+                ptc_tau_s: tau,
+                ..Default::default()
+            },
             ..Default::default()
         };
         for tau in [0.0, 0.01, 1.99] {

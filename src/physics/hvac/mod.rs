@@ -104,41 +104,6 @@ impl Default for HvacParams {
 }
 
 impl HvacParams {
-    pub fn validate(&self) -> Result<(), String> {
-        use crate::check::check_range as r;
-        r("hvac.fan_max_kg_s", self.fan_max_kg_s, 0.01, 1.0)?;
-        r("hvac.fan_kg_s", self.fan_kg_s, 0.0, self.fan_max_kg_s)?;
-        r("hvac.heat", self.heat, 0.0, 1.0)?;
-        r("hvac.recirc_fraction", self.recirc_fraction, 0.0, 1.0)?;
-        r("hvac.blower_p_max_w", self.blower_p_max_w, 0.0, 5000.0)?;
-        r("hvac.blower_tau_s", self.blower_tau_s, 0.0, 600.0)?;
-        r("hvac.blend_tau_s", self.blend_tau_s, 0.0, 600.0)?;
-        r("hvac.flap_tau_s", self.flap_tau_s, 0.0, 600.0)?;
-        r("hvac.evap_ua_w_k", self.evap_ua_w_k, 0.0, 1e5)?;
-        r("hvac.t_evap_c", self.t_evap_c, -10.0, 20.0)?;
-        r("hvac.evap_q_max_w", self.evap_q_max_w, 0.0, 1e5)?;
-        r("hvac.evap_c_j_k", self.evap_c_j_k, 10.0, 1e6)?;
-        r("hvac.evap_hold_tau_s", self.evap_hold_tau_s, 1.0, 600.0)?;
-        r("hvac.duct_c_j_k", self.duct_c_j_k, 10.0, 1e6)?;
-        r("hvac.duct_ua_w_k", self.duct_ua_w_k, 0.0, 1e4)?;
-        r("hvac.heater_ua_w_k", self.heater_ua_w_k, 0.0, 1e5)?;
-        r("hvac.coolant_c_w_k", self.coolant_c_w_k, 1.0, 1e5)?;
-        r(
-            "hvac.cop_carnot_fraction",
-            self.cop_carnot_fraction,
-            0.05,
-            1.0,
-        )?;
-        r(
-            "hvac.t_cond_above_amb_k",
-            self.t_cond_above_amb_k,
-            1.0,
-            60.0,
-        )?;
-        r("hvac.cop_min", self.cop_min, 0.1, 20.0)?;
-        r("hvac.cop_max", self.cop_max, self.cop_min, 20.0)
-    }
-
     /// Compressor COP at an ambient temperature (Carnot fraction, bounded).
     pub fn cop(&self, t_amb_c: f64) -> f64 {
         self.cop_at(self.t_evap_c, t_amb_c)
