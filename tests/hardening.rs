@@ -730,11 +730,12 @@ fn a_full_disk_leaves_nothing_half_written() {
 
 /// Item 2 / 11: cabin air pushed past its boiling point by extreme weather (55 °C outside,
 /// saturated, at the lowest pressure allowed, 50 kPa, where water boils at 81.3 °C — Wagner &
-/// Pruss, IAPWS-95 — with the cabin started at 90 °C) ran to NaN with exit 0; the solver's
-/// bound check now stops it: exit 2, the message names the state and the time, and the
-/// summary is marked incomplete.
+/// Pruss, IAPWS-95 — with the cabin started at 90 °C) ran to NaN with exit 0. The start above
+/// the boiling point is a joint constraint of `cabin.t_init_c` and `ambient.p_pa` (item 3),
+/// refused before the run: exit 2, the message names the key set and what to change, and
+/// nothing is written.
 #[test]
-fn boiling_cabin_air_is_stopped_by_the_solvers_bound_check() {
+fn boiling_cabin_air_is_refused_before_the_run() {
     let d = tmp("boil");
     let o = cabin(
         &d,
@@ -757,15 +758,12 @@ fn boiling_cabin_air_is_stopped_by_the_solvers_bound_check() {
             "t.csv",
         ],
     );
-    fails_with(&o, &["solver: cabin air", "out of physical range at t = "]);
-    let s: serde_json::Value =
-        serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
-    assert!(
-        s["incomplete"]
-            .as_str()
-            .is_some_and(|m| m.contains("solver")),
-        "{s}"
+    fails_with(
+        &o,
+        &[
+            "--set cabin.t_init_c=90: cabin.t_init_c = 90: water boils at 81.3 °C",
+            "set cabin.t_init_c below 81.3",
+        ],
     );
-    let t = fs::read_to_string(d.join("t.csv")).unwrap();
-    assert!(!t.contains("NaN") && !t.contains("inf"), "{t}");
+    assert!(!d.join("s.json").exists() && !d.join("t.csv").exists());
 }
