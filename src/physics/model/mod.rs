@@ -686,28 +686,6 @@ impl Model {
         }
     }
 
-    /// Where in a piece of length `dt` (speed `v0_mps` → `v1_mps`, linear) after `s_from` the
-    /// speed leaves the current gear's band, s; `dt` if it does not.
-    fn gear_change_s(&self, v0_mps: f64, v1_mps: f64, dt: f64, s_from: f64) -> f64 {
-        let (lo, hi) = self.gear_band_kmh;
-        let dv = v1_mps - v0_mps;
-        let edge_kmh = if dv > 0.0 && v1_mps * 3.6 >= hi {
-            hi
-        } else if dv < 0.0 && v1_mps * 3.6 < lo {
-            lo
-        } else {
-            return dt;
-        };
-        let s = (edge_kmh / 3.6 - v0_mps) / dv * dt;
-        // A crossing at either end of what is left is the next piece's (or this one's
-        // start, already shifted): no sliver steps.
-        if s > s_from + 1e-9 * dt && s < dt * (1.0 - 1e-9) {
-            s
-        } else {
-            dt
-        }
-    }
-
     /// One evaluation at continuous state `x` and kinematics `k` (the discrete parts, the
     /// sun and the convection memo as they stand).
     #[inline(always)]
@@ -719,8 +697,8 @@ impl Model {
     /// Advance the state by `dt` seconds from kinematics `k0` (start) to `k1` (end; the
     /// speed is linear between them, the acceleration, grade, heading and parking `k0`'s:
     /// the engine gives one piece of the cycle between two of its samples). The solver
-    /// takes as many steps as the tolerance needs (`solver.rs`), and lands one where the
-    /// gear changes; sun and the body's attitude are sampled once at the start. The evaluation at the start is what
+    /// takes as many steps as the tolerance needs (`solver.rs`); gear, sun and the body's
+    /// attitude are sampled once at the start. The evaluation at the start is what
     /// [`out`](Self::out) shows. A state that is not finite, or a temperature beyond
     /// physical bounds, stops the run: the error names the simulated time and the node.
     pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) -> Result<(), String> {
@@ -763,18 +741,8 @@ impl Model {
         let mut first = show;
         let mut e1 = Eval::default();
         let mut tmp = Eval::default();
-        // The gear changes where the speed, linear over the piece, leaves the gear's band:
-        // the piece is split there, so a shift happens at its speed whatever the engine's
-        // grid (at dt 1 s it was sampled up to a second late: 0.046 K on hot UDDS).
-        let mut s_gear = self.gear_change_s(k0.speed_mps, k1.speed_mps, dt, 0.0);
         while s0 < dt {
-            if s0 >= s_gear {
-                let (v, dv) = (kin_at(s0).speed_mps, k1.speed_mps - k0.speed_mps);
-                // Just past the edge, so the band is left whatever the rounding of `v`.
-                self.shift(v + 1e-9_f64.copysign(dv));
-                s_gear = self.gear_change_s(k0.speed_mps, k1.speed_mps, dt, s0);
-            }
-            let remaining = s_gear.min(dt) - s0;
+            let remaining = dt - s0;
             let ka = kin_at(s0);
             let x = self.state.x.to_vec();
             self.evaluate(&x, &ka, &mut e1);
@@ -848,7 +816,7 @@ impl Model {
             self.integrated.fog_kg_s += fog_kg;
             fog = (fog.0 + fog_kg, fog.1 + fog_j);
             s0 = if remaining - tau <= 1e-12 * dt {
-                s_gear.min(dt)
+                dt
             } else {
                 s0 + tau
             };
