@@ -118,6 +118,25 @@ fn run_checked(mut e: Engine) -> Result<(), String> {
     }
 }
 
+/// The exhaust tunnel at both its maxima together (the pair the random test found when they
+/// were 10 m² and 100 W/(m²·K): 650 W/K of a 400 °C pipe boiled the cabin air at 362 s).
+#[test]
+fn exhaust_tunnel_at_both_maxima_runs_hot_and_cold() {
+    let k = keys();
+    let hi = |name: &str| match &k.iter().find(|x| x.key == name).unwrap().allowed {
+        Allowed::Range { hi, .. } => hi.value(),
+        _ => unreachable!(),
+    };
+    let extra = [
+        format!("engine.exhaust_area_m2={}", hi("engine.exhaust_area_m2")),
+        format!("engine.exhaust_u_w_m2k={}", hi("engine.exhaust_u_w_m2k")),
+    ];
+    for case in [&HOT[..], &COLD[..]] {
+        let e = engine(case, &extra, &udds()).unwrap();
+        run_checked(e).unwrap_or_else(|err| panic!("{case:?}: {err}"));
+    }
+}
+
 #[test]
 fn every_key_at_its_minimum_and_maximum_runs_hot_and_cold() {
     let cyc = udds();
