@@ -158,7 +158,7 @@ pub(super) struct Stepper {
     /// The state at the end of the last piece as the solver left it (to see whether the
     /// model changed it between pieces).
     last: [f64; N],
-    /// The flows' quadratures at the start of the piece.
+    /// diffsol's work so far: steps, rejected steps, linear-solver setups.
     pub stats: (u64, u64, u64),
 }
 
@@ -251,7 +251,7 @@ where
     Ok(Box::new(
         move |y: &mut [f64; N], t_end: f64, restart: bool| {
             if restart {
-                let ctx = s.state().y.context().clone();
+                let ctx = *s.state().y.context();
                 *s.state_mut().y = NalgebraVec::from_slice(&y[..], ctx);
             }
             if t_end > s.state().t {
@@ -281,8 +281,7 @@ where
 pub(super) fn full_mass(main: &[f64], blocks: &super::solver::SolarBlocks) -> [f64; N] {
     let mut m = [1.0; N];
     m[..main.len()].copy_from_slice(main);
-    for (c, chunk) in m[T_SOL..NX].chunks_exact_mut(2 * N_SURF).enumerate() {
-        let _ = c;
+    for chunk in m[T_SOL..NX].chunks_exact_mut(2 * N_SURF) {
         let (a, b) = chunk.split_at_mut(N_SURF);
         a.copy_from_slice(&blocks.c_in_j_k);
         b.copy_from_slice(&blocks.c_out_j_k);

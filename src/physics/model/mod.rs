@@ -644,14 +644,14 @@ impl Model {
         ka: &Kinematics,
         kb: &Kinematics,
         dt: f64,
-    ) -> Result<(solver::Step, u64), String> {
+    ) -> Result<solver::Step, String> {
         let method = self.params.solver.integrator;
         if self.diffsol.0.is_none() {
             let ctx = diffsol_cmp::Ctx::new(
                 self.params.clone(),
                 self.d.clone(),
                 self.state,
-                self.solar_memo.clone(),
+                self.solar_memo,
                 self.h_cache.clone(),
             );
             let m = diffsol_cmp::full_mass(mass, &e1.blocks);
@@ -671,7 +671,7 @@ impl Model {
         let (steps, rejected, setups) = st.stats;
         let s = &mut self.solver.stats;
         (s.steps, s.rejected, s.jacobians, s.factorisations) = (steps, rejected, setups, setups);
-        Ok((solver::Step { x: xe, flows }, steps))
+        Ok(solver::Step { x: xe, flows })
     }
 
     /// The gearbox: searched only when the speed leaves the current gear's band.
@@ -781,7 +781,7 @@ impl Model {
                 Integrator::DiffsolBdf
                 | Integrator::DiffsolTrBdf2
                 | Integrator::DiffsolEsdirk34 => {
-                    let (step, steps) = self.diffsol_piece(
+                    let step = self.diffsol_piece(
                         &x,
                         &mass,
                         &e1,
@@ -789,7 +789,6 @@ impl Model {
                         &kin_at(s0 + remaining),
                         remaining,
                     )?;
-                    let _ = steps;
                     (step, remaining)
                 }
                 Integrator::Rk4 => {
