@@ -44,7 +44,33 @@ impl CondensationParams {
     /// Mass-transfer coefficient from a convection coefficient, kg/(m² s) per kg/kg:
     /// `g = h / (c_p,moist Le^⅔)`.
     pub fn g_kg_m2s(&self, h_w_m2k: f64, w_air: f64) -> f64 {
-        h_w_m2k / (cp_moist(w_air) * self.lewis.powf(2.0 / 3.0))
+        self.film_law().g_kg_m2s(h_w_m2k, w_air)
+    }
+
+    /// The film law's constants, computed once (the model derives them with its other
+    /// constants: `Le^⅔` is a `powf`, which the compiler hoisted out of the glass loop into
+    /// every evaluation).
+    pub fn film_law(&self) -> FilmLaw {
+        FilmLaw {
+            lewis_23: self.lewis.powf(2.0 / 3.0),
+            film_ref_g_m2: self.fog_film_g_m2.max(0.01),
+        }
+    }
+}
+
+/// What [`glass_flux_kg_s`] takes of [`CondensationParams`]: `Le^⅔`, and the film below
+/// which a drying film slows, g/m² (the fogged threshold, at least 0.01).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmLaw {
+    lewis_23: f64,
+    film_ref_g_m2: f64,
+}
+
+impl FilmLaw {
+    /// `g = h / (c_p,moist Le^⅔)`, kg/(m² s) per kg/kg.
+    #[inline(always)]
+    fn g_kg_m2s(&self, h_w_m2k: f64, w_air: f64) -> f64 {
+        h_w_m2k / (cp_moist(w_air) * self.lewis_23)
     }
 }
 
@@ -81,15 +107,15 @@ pub fn glass_flux_kg_s(
     h_in_w_m2k: f64,
     film_kg: f64,
     p_pa: f64,
-    params: &CondensationParams,
+    law: &FilmLaw,
 ) -> f64 {
     let dw = w_air - w_sat(t_glass_c, p_pa);
     if dw > 0.0 {
-        params.g_kg_m2s(h_in_w_m2k, w_air) * area_m2 * dw
+        law.g_kg_m2s(h_in_w_m2k, w_air) * area_m2 * dw
     } else if film_kg > 0.0 {
-        let film_ref_kg = area_m2 * params.fog_film_g_m2.max(0.01) * 1e-3;
+        let film_ref_kg = area_m2 * law.film_ref_g_m2 * 1e-3;
         let wetted = (film_kg / film_ref_kg).min(1.0);
-        params.g_kg_m2s(h_in_w_m2k, w_air) * area_m2 * dw * wetted
+        law.g_kg_m2s(h_in_w_m2k, w_air) * area_m2 * dw * wetted
     } else {
         0.0
     }
@@ -110,7 +136,8 @@ pub fn glass_water(
     params: &CondensationParams,
 ) -> GlassWater {
     let t_dew_c = dew_point_c(pw_from_w(w_air, p_pa));
-    let m_dot = glass_flux_kg_s(w_air, t_glass_c, area_m2, h_in_w_m2k, film_kg, p_pa, params);
+    let law = params.film_law();
+    let m_dot = glass_flux_kg_s(w_air, t_glass_c, area_m2, h_in_w_m2k, film_kg, p_pa, &law);
     let film_g_m2 = if area_m2 > 0.0 {
         film_kg * 1e3 / area_m2
     } else {
@@ -181,8 +208,11 @@ mod tests {
         assert!((wet.q_air_w + wet.q_glass_w + wet.h_film_w).abs() < 1e-12);
         // A film thinner than the fogged threshold (0.5 g/m²) dries in proportion: 0.1 g on
         // 1 m² at a fifth of the rate.
-        let thin = glass_flux_kg_s(w, 15.0, 1.0, 6.0, 1e-4, P, &p);
+        let thin = glass_flux_kg_s(w, 15.0, 1.0, 6.0, 1e-4, P, &p.film_law());
         assert!((thin - 0.2 * wet.m_dot_kg_s).abs() < 1e-15);
-        assert_eq!(glass_flux_kg_s(w, 15.0, 1.0, 6.0, 0.0, P, &p), 0.0);
+        assert_eq!(
+            glass_flux_kg_s(w, 15.0, 1.0, 6.0, 0.0, P, &p.film_law()),
+            0.0
+        );
     }
 }

@@ -643,11 +643,10 @@ fn glass_water(i: &Inputs, x: &Vars, cabin: Air, rates: &mut Vars) -> GlassOut {
         }
         let t_s = cabin.t_c + walls.g_in_w_k[k] * (t_node - cabin.t_c) / (area * h_in);
         let film = x.film_kg[j];
-        let cp = &p.condensation;
         let m_dot = if film <= 0.0 && t_s > t_dry_above_c {
             0.0
         } else {
-            condensation::glass_flux_kg_s(cabin.w, t_s, area, h_in, film, d.p_pa, cp)
+            condensation::glass_flux_kg_s(cabin.w, t_s, area, h_in, film, d.p_pa, &d.film)
         };
         rates.film_kg[j] = m_dot;
         rates.t_surf_c[k] += m_dot * h_g;
@@ -740,7 +739,8 @@ mod tests {
                 let exact_dew_c = psychro::dew_point_c(psychro::pw_from_w(w, p_pa));
                 let t_screen_c = magnus_dew_point_c(w, p_pa) + 8.0;
                 let t_s = t_screen_c + 1e-9;
-                let flux = condensation::glass_flux_kg_s(w, t_s, 1.0, 5.0, 0.0, p_pa, &cp);
+                let flux =
+                    condensation::glass_flux_kg_s(w, t_s, 1.0, 5.0, 0.0, p_pa, &cp.film_law());
                 assert_eq!(
                     flux, 0.0,
                     "dew {t_dew_c} °C at {p_pa} Pa: glass at {t_s} °C"

@@ -18,6 +18,7 @@ pub mod state;
 use super::ModelParams;
 use super::cabin::AirNode;
 use super::comfort;
+use super::condensation::FilmLaw;
 use super::control::{self, ControlMode};
 use super::convection::Convection;
 use super::hvac::defrost::Defrost;
@@ -208,6 +209,8 @@ pub(super) struct Derived {
     pub(super) defrost: Defrost,
     pub(super) heater_loop: HeaterLoop,
     pub(super) firewall: Firewall,
+    /// Water onto the glass: the film law's constants.
+    pub(super) film: FilmLaw,
     /// Compressor COP and the EV heater's, at the ambient.
     pub(super) cop: f64,
     pub(super) ev_cop: f64,
@@ -256,6 +259,7 @@ fn derive_with(
         defrost: Defrost::new(&p.hvac, p.surfaces.windshield.area_m2),
         heater_loop: HeaterLoop::new(&p.ev),
         firewall: Firewall::new(&p.engine, p.ambient.t_c),
+        film: p.condensation.film_law(),
         cop: p.hvac.cop(p.ambient.t_c),
         ev_cop: p.ev.cop(p.ambient.t_c),
         sun_day: p.sun.day().under_cover(p.radiation.sky_cover_tenths),
