@@ -95,6 +95,7 @@ pub fn p_ws_exact_pa(t_c: f64) -> f64 {
 }
 
 /// Humidity ratio from partial vapour pressure, kg/kg.
+#[inline]
 pub fn w_from_pw(p_w_pa: f64, p_pa: f64) -> f64 {
     EPS_W * p_w_pa / (p_pa - p_w_pa)
 }
@@ -110,6 +111,7 @@ pub fn w_from_rh(t_c: f64, rh: f64, p_pa: f64) -> f64 {
 }
 
 /// Saturation humidity ratio, kg/kg.
+#[inline]
 pub fn w_sat(t_c: f64, p_pa: f64) -> f64 {
     w_from_pw(p_ws_pa(t_c), p_pa)
 }
@@ -225,11 +227,19 @@ pub fn co2_ppm_from_ratio(c: f64) -> f64 {
 /// condenses into droplets at constant total enthalpy (vapour plus liquid): unchanged when
 /// `w ≤ W_sat(t)`, else saturated at the slightly warmer `t'` where
 /// `h(t', W_sat(t')) + (w − W_sat(t')) h_liquid(t') = h(t, w)` (the latent heat released
-/// warms the air). Returns `(t', w')`; `w − w'` is the liquid.
+/// warms the air). Returns `(t', w')`; `w − w'` is the liquid. The check is inlined into
+/// the callers (most streams are not supersaturated), the root search is not.
+#[inline(always)]
 pub fn saturate_excess(t_c: f64, w: f64, p_pa: f64) -> (f64, f64) {
     if w <= w_sat(t_c, p_pa) {
         return (t_c, w);
     }
+    saturate_supersaturated(t_c, w, p_pa)
+}
+
+/// [`saturate_excess`] of a supersaturated stream (`w > W_sat(t_c)`).
+#[inline(never)]
+fn saturate_supersaturated(t_c: f64, w: f64, p_pa: f64) -> (f64, f64) {
     let h0 = enthalpy_j_kg(t_c, w);
     // g(t) = h(t, W_s) + (w − W_s) h_l(t) − h0 and its slope, with
     // W_s' = ε P p_ws' / (P − p_ws)².
