@@ -33,29 +33,31 @@ static TABLE: LazyLock<Box<[[f64; 4]; N]>> = LazyLock::new(|| {
     t
 });
 
-/// The table's saturation pressure at `t_c`, Pa; `None` outside it (or for NaN).
-#[inline]
-pub fn p_ws_pa(t_c: f64) -> Option<f64> {
+/// The interval `t_c` lies in, and where in it (`s` in [0, 1)); `None` outside the table
+/// (or for NaN).
+#[inline(always)]
+fn locate(t_c: f64) -> Option<(&'static [f64; 4], f64)> {
     let u = (t_c - T0_C) / H_K;
     if !(0.0..N as f64).contains(&u) {
         return None;
     }
-    let i = u as usize;
-    let s = u - i as f64;
-    let c = &TABLE[i];
+    // `u` is in [0, N), so its whole part is exact as an i32; x86-64 converts to and from
+    // i32 in one instruction each, to and from usize in several.
+    let i = u as i32;
+    Some((&TABLE[i as usize], u - f64::from(i)))
+}
+
+/// The table's saturation pressure at `t_c`, Pa; `None` outside it (or for NaN).
+#[inline]
+pub fn p_ws_pa(t_c: f64) -> Option<f64> {
+    let (c, s) = locate(t_c)?;
     Some(((c[3] * s + c[2]) * s + c[1]) * s + c[0])
 }
 
 /// The table's saturation pressure and its slope at `t_c`, Pa and Pa/K; `None` outside it.
 #[inline]
 pub fn p_ws_slope(t_c: f64) -> Option<(f64, f64)> {
-    let u = (t_c - T0_C) / H_K;
-    if !(0.0..N as f64).contains(&u) {
-        return None;
-    }
-    let i = u as usize;
-    let s = u - i as f64;
-    let c = &TABLE[i];
+    let (c, s) = locate(t_c)?;
     let p = ((c[3] * s + c[2]) * s + c[1]) * s + c[0];
     let dp = ((3.0 * c[3] * s + 2.0 * c[2]) * s + c[1]) / H_K;
     Some((p, dp))
