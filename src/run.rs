@@ -29,7 +29,8 @@ use crate::config::{Config, ConfigBuilder};
 use crate::cycle::{self, Cycle};
 use crate::engine::{Engine, Given, Signals, Summary};
 use crate::mirror::{Mirror, Mode, RerunParams};
-use crate::output::csv::{CsvWriter, RowClock};
+use crate::output::csv::RowClock;
+use crate::output::csv_pipe::CsvPipe;
 use crate::output::summary::Ending;
 use crate::script::{self, Script};
 use crate::settings::Setting;
@@ -427,7 +428,7 @@ pub struct Run<'o> {
     /// The step a recorded run was left at, when before the cycle's end.
     until_steps: Option<u64>,
     rows: RowClock,
-    csv: Option<CsvWriter<File>>,
+    csv: Option<CsvPipe<File>>,
     out_name: String,
     summary_path: Option<PathBuf>,
     summary_file: Option<File>,
@@ -486,7 +487,7 @@ impl<'o> Run<'o> {
             None => None,
         };
         let csv = match &plan.out {
-            Some(p) => Some(CsvWriter::create("--out", p)?),
+            Some(p) => Some(CsvPipe::create("--out", p)?),
             None => None,
         };
         let mut mirror = Mirror::open(&plan.rerun, &engine)?;

@@ -62,8 +62,11 @@ pub const COLUMNS: [(&str, usize); 53] = [
     ("t_sunlit_c", 4),
 ];
 
+/// One row's numbers, in [`COLUMNS`]' order.
+pub type Row = [f64; COLUMNS.len()];
+
 /// One row's numbers, in [`COLUMNS`]' order (the Python module's columns too).
-pub fn values(s: &Signals) -> [f64; COLUMNS.len()] {
+pub fn values(s: &Signals) -> Row {
     let o = &s.out;
     [
         s.time_s,
@@ -321,7 +324,11 @@ impl<W: Sink> CsvWriter<W> {
     }
 
     pub fn write(&mut self, s: &Signals) -> std::io::Result<()> {
-        let v = values(s);
+        self.write_values(&values(s))
+    }
+
+    /// The row of numbers `v` ([`values`]' order).
+    pub fn write_values(&mut self, v: &Row) -> std::io::Result<()> {
         let row = &mut self.row[..];
         let mut n = 0;
         // Each column formatted, or its last text when the value is the same. One loop
@@ -370,6 +377,12 @@ impl<W: Sink> CsvWriter<W> {
     pub fn into_inner(mut self) -> std::io::Result<W> {
         self.flush()?;
         Ok(self.w)
+    }
+
+    /// The sink as it is (after a failure: what was cut back to whole rows).
+    #[cfg(test)]
+    pub(crate) fn into_sink(self) -> W {
+        self.w
     }
 }
 

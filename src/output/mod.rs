@@ -2,6 +2,7 @@
 //! number formatting they share.
 
 pub mod csv;
+pub mod csv_pipe;
 pub mod fmt;
 pub mod paths;
 pub mod rfc4180;
