@@ -620,11 +620,12 @@ impl Model {
     #[inline(always)]
     pub fn mean_radiant_c(&self, o: &StepOut) -> f64 {
         let w = &self.d.walls;
-        let faces =
-            (0..N_SURF).map(|i| (w.inner_face_c(i, o.t_surf_c[i], o.t_cabin_c), w.area_m2[i]));
-        let mass = (o.t_mass_c, self.params.cabin.interior_area_m2);
-        comfort::mean_radiant_temperature_c(faces.chain(std::iter::once(mass)))
-            .unwrap_or(o.t_cabin_c)
+        // The faces, then the mass (as an array: a chained iterator cost about twice the sum).
+        let mut seen = [(o.t_mass_c, self.params.cabin.interior_area_m2); N_SURF + 1];
+        for (i, face) in seen[..N_SURF].iter_mut().enumerate() {
+            *face = (w.inner_face_c(i, o.t_surf_c[i], o.t_cabin_c), w.area_m2[i]);
+        }
+        comfort::mean_radiant_temperature_c(seen).unwrap_or(o.t_cabin_c)
     }
 
     /// The sunlit interior surface at the state `o` shows, °C: a level skin in the beam
