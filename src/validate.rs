@@ -731,15 +731,22 @@ fn run_one(run: &Run, times: &[f64], cycles_dir: &Path) -> Result<Outcome, Strin
     let (mut hottest, mut max_rh) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
     let mut samples = Vec::new();
     let mut next = 0;
-    // Every state is watched: the first, each step's, the last.
+    // Every state is watched: the first, each step's, the last. Every temperature counts:
+    // the air, the interior and its sunlit skin, each wall's inner node and outer skin (the
+    // runaway this check was made for was a roof's skin).
     loop {
         let e = run.engine();
         let o = e.model().out();
         let t = e.shown_time_s();
+        let own = hottest
+            .max(o.t_cabin_c)
+            .max(o.t_mass_c)
+            .max(e.model().sunlit_surface_c(&o));
         hottest = o
             .t_surf_c
             .iter()
-            .fold(hottest.max(o.t_cabin_c).max(o.t_mass_c), |a, &b| a.max(b));
+            .chain(&o.t_skin_c)
+            .fold(own, |a, &b| a.max(b));
         let rh_c = psychro::rh_from_w(o.t_cabin_c, o.w_cabin, p_pa);
         let rh_v = psychro::rh_from_w(o.vent.t_c, o.vent.w, p_pa);
         max_rh = max_rh.max(rh_c).max(rh_v);
