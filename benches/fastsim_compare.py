@@ -11,9 +11,14 @@ the side-by-side comparison; dt 0.1 s does ten times the steps for that differen
 
     pip install fastsim==3.1.0
     cargo build --release
-    python3 benches/fastsim_compare.py [path/to/cabin]
+    python3 benches/fastsim_compare.py [path/to/cabin] [--pairs N]
+
+With `--pairs N` (N > 1) it then runs FASTSim, cabin and cabin with its 1 Hz CSV trace one after
+the other N times more and prints each round's ratios and their medians: on a shared VM the
+rates move by tens of per cent between runs, so only runs close in time compare.
 """
 import json
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -48,18 +53,45 @@ def fastsim_rate():
     return t[-1], wall
 
 
-def cabin_rate(binary, dt):
+def cabin_rate(binary, dt, trace=False):
     with tempfile.TemporaryDirectory() as d:
         summary = Path(d) / "s.json"
         cmd = [binary, "play", "--cycle", "udds", "--repeat", str(REPEAT), "--set", f"sim.dt_s={dt}",
                "--set", "ambient.t_c=35", "--set", "ambient.rh=0.5",
                "-q", "--summary", str(summary)]
+        if trace:
+            cmd += ["--out", str(Path(d) / "t.csv")]
         subprocess.run(cmd, check=True)
         return json.loads(summary.read_text())
 
 
+def rate(s):
+    return s["duration_s"] / s["wall_s"]
+
+
+def pairs(binary, n):
+    """FASTSim, cabin and cabin with the 1 Hz trace, one after the other, `n` times."""
+    vs_fastsim, trace_share = [], []
+    for k in range(n):
+        fs_sim, fs_wall = fastsim_rate()
+        bare = rate(cabin_rate(binary, 1.0))
+        traced = rate(cabin_rate(binary, 1.0, trace=True))
+        vs_fastsim.append(bare / (fs_sim / fs_wall))
+        trace_share.append(traced / bare)
+        print(f"round {k + 1}: cabin {bare:10,.0f} sim-s/s = {vs_fastsim[-1]:5.2f}x FASTSim; "
+              f"with the 1 Hz CSV {traced:10,.0f} = {trace_share[-1]:.2f}x the bare rate")
+    print(f"median of {n}: {statistics.median(vs_fastsim):.2f}x FASTSim, "
+          f"{statistics.median(trace_share):.2f}x the bare rate with the CSV")
+
+
 def main():
-    binary = sys.argv[1] if len(sys.argv) > 1 else "target/release/cabin"
+    args = sys.argv[1:]
+    n_pairs = 1
+    if "--pairs" in args:
+        i = args.index("--pairs")
+        n_pairs = int(args[i + 1])
+        del args[i : i + 2]
+    binary = args[0] if args else "target/release/cabin"
     fs_sim, fs_wall = fastsim_rate()
     fs_rate = fs_sim / fs_wall
     print(f"FASTSim 3.1.0 conv + cabin/HVAC, dt 1 s : {fs_sim:9.0f} s simulated in {fs_wall:7.3f} s wall "
@@ -78,6 +110,8 @@ def main():
     dfuel = coarse["fuel_hvac_l"] / fine["fuel_hvac_l"] - 1.0
     print(f"cabin at dt 1 s against dt 0.1 s: cabin mean {dt_mean:+.4f} K, final {dt_final:+.4f} K, "
           f"evaporator energy {100 * de_evap:+.2f} %, HVAC fuel {100 * dfuel:+.2f} %")
+    if n_pairs > 1:
+        pairs(binary, n_pairs)
 
 
 if __name__ == "__main__":
