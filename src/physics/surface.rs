@@ -64,6 +64,8 @@ pub struct Surfaces {
 }
 
 pub const N_SURF: usize = 6;
+/// The walls' solar parts: three sun components, each over every surface's two nodes.
+pub const SOLAR_PARTS: usize = 3 * 2 * N_SURF;
 
 /// The body's surfaces, in the order of every per-surface array (`Surfaces::as_array`, the
 /// state's nodes, the sun's loads): `t_surf_c[Surface::Windshield.index()]`.
@@ -477,26 +479,21 @@ impl Walls {
     pub fn solar_parts(
         &self,
         f: &WallFlux,
-        rises: &[f64],
+        rises: &[f64; SOLAR_PARTS],
         absorbed_part_w: &[[f64; N_SURF]; 3],
         transmitted_w: [f64; 3],
-        rates: &mut [f64],
+        rates: &mut [f64; SOLAR_PARTS],
     ) -> [f64; 3] {
         let mut q_sol = transmitted_w;
-        let parts = rates.chunks_exact_mut(2 * N_SURF);
-        for (((q, rise), rate), abs) in q_sol
-            .iter_mut()
-            .zip(rises.chunks_exact(2 * N_SURF))
-            .zip(parts)
-            .zip(absorbed_part_w)
-        {
-            let (rise_in, rise_out) = rise.split_at(N_SURF);
-            let (rate_in, rate_out) = rate.split_at_mut(N_SURF);
+        for (c, (q, abs)) in q_sol.iter_mut().zip(absorbed_part_w).enumerate() {
+            // Component `c`'s inner parts start at `c · 2 N_SURF`, its skins' N_SURF on (fixed
+            // offsets into fixed arrays: no slicing to check at every evaluation).
+            let (at_in, at_out) = (2 * N_SURF * c, 2 * N_SURF * c + N_SURF);
             for i in 0..N_SURF {
-                let (th_i, th_o) = (rise_in[i], rise_out[i]);
+                let (th_i, th_o) = (rises[at_in + i], rises[at_out + i]);
                 *q += f.g_load_w_k[i] * th_i;
-                rate_in[i] = f.g_w[i] * th_o - f.g_ii[i] * th_i;
-                rate_out[i] = abs[i] - f.g_oo[i] * th_o + f.g_w[i] * th_i;
+                rates[at_in + i] = f.g_w[i] * th_o - f.g_ii[i] * th_i;
+                rates[at_out + i] = abs[i] - f.g_oo[i] * th_o + f.g_w[i] * th_i;
             }
         }
         q_sol
