@@ -219,8 +219,12 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     // Walls: what each inner surface pushes into the cabin (air and interior mass); the solar
     // loads by superposition, the ambient load what the rest pushes (transmitted sun goes to
     // the interior mass).
-    let (walls, [q_dir, q_dif, q_ref]) = walls(i, x, t_c, jet, rates);
-    dst.blocks = solar_blocks(d, &walls);
+    let walls = walls(i, x, t_c, jet, rates);
+    let (abs, trans) = (&sol.abs_part_w, sol.trans_w);
+    let [q_dir, q_dif, q_ref] =
+        d.walls
+            .solar_parts(&walls, &x.t_sol_k, abs, trans, &mut rates.t_sol_k);
+    solar_blocks(d, &walls, &mut dst.blocks);
     // Water condensing on (or drying from) the glass: the air loses the vapour's enthalpy,
     // the glass node gains it (the film's own enthalpy is lumped with the glass); part of
     // the ambient load, as the surfaces' exchange with the air.
@@ -311,16 +315,12 @@ fn defrost_jet(
     }
 }
 
-/// The walls' coefficients the solver's solar blocks take.
+/// The walls' coefficients the solver's solar blocks take, into `b` (field by field: a
+/// whole block built and moved was a `memcpy` call at every evaluation).
 #[inline(always)]
-fn solar_blocks(d: &Derived, w: &WallFlux) -> SolarBlocks {
-    SolarBlocks {
-        c_in_j_k: d.walls.c_in_j_k,
-        c_out_j_k: d.walls.c_out_j_k,
-        g_ii: w.g_ii,
-        g_oo: w.g_oo,
-        g_w: w.g_w,
-    }
+fn solar_blocks(d: &Derived, w: &WallFlux, b: &mut SolarBlocks) {
+    (b.c_in_j_k, b.c_out_j_k) = (d.walls.c_in_j_k, d.walls.c_out_j_k);
+    (b.g_ii, b.g_oo, b.g_w) = (w.g_ii, w.g_oo, w.g_w);
 }
 
 /// The rates of the HVAC's stores and the powertrain's: the coolant (ICE: its warm-up; EV:
@@ -370,9 +370,8 @@ fn firewall(i: &Inputs, s: &State, t_c: f64, ice: bool) -> (f64, f64, f64) {
     (rpm, q_exh, q_eng)
 }
 
-/// The walls' node equations and the solar loads (direct, diffuse, reflected), W; writes
-/// the nodes' and their solar parts' rates. `jet` is the defroster's conductance onto each
-/// inner surface, W/K, and its temperature, °C.
+/// The walls' node equations; writes the nodes' rates. `jet` is the defroster's conductance
+/// onto each inner surface, W/K, and its temperature, °C.
 #[inline(always)]
 fn walls(
     i: &Inputs,
@@ -380,7 +379,7 @@ fn walls(
     t_c: f64,
     (jet_w_k, t_jet_c): ([f64; N_SURF], f64),
     rates: &mut Vars,
-) -> (WallFlux, [f64; 3]) {
+) -> WallFlux {
     let (d, sol) = (i.d, i.sol);
     let w = WallState {
         t_in_c: &x.t_surf_c,
@@ -394,12 +393,7 @@ fn walls(
         r_in: &mut rates.t_surf_c,
         r_out: &mut rates.t_skin_c,
     };
-    let f = d.walls.flux(&w, d.amb.t_c, i.h_out, &sol.abs_w, r);
-    let (abs, trans) = (&sol.abs_part_w, sol.trans_w);
-    let q_sol = d
-        .walls
-        .solar_parts(&f, &x.t_sol_k, abs, trans, &mut rates.t_sol_k);
-    (f, q_sol)
+    d.walls.flux(&w, d.amb.t_c, i.h_out, &sol.abs_w, r)
 }
 
 /// Compressor, heater and fuel or battery power at this state; parked, the drive costs
