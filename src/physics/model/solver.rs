@@ -209,26 +209,17 @@ impl Ros2 {
         let lu = self.lu.as_ref().expect("factorised above");
         let c = GAMMA * self.lu_tau;
         // Stage 1.
-        let mut k1 = r1.f;
-        solve(lu, &mut k1);
-        r1.blocks.solve(c, &mut k1[T_SOL..]);
+        let k1 = solved(lu, &r1.blocks, c, &r1.f);
         // Stage 2 at the Euler prediction of the end.
-        let mut x2 = *x;
-        for (a, k) in x2.iter_mut().zip(&k1) {
-            *a += tau * k;
-        }
+        let x2: [f64; NX] = std::array::from_fn(|i| x[i] + tau * k1[i]);
         let r2 = eval(&x2, Stage::End);
-        let mut k2 = r2.f;
         let mut mk1 = k1;
         for (v, mi) in mk1[..N_MAIN].iter_mut().zip(m) {
             *v *= mi;
         }
         r1.blocks.mass_times(&mut mk1[T_SOL..]);
-        for (a, b) in k2.iter_mut().zip(&mk1) {
-            *a -= 2.0 * b;
-        }
-        solve(lu, &mut k2);
-        r1.blocks.solve(c, &mut k2[T_SOL..]);
+        let rhs2: [f64; NX] = std::array::from_fn(|i| r2.f[i] - 2.0 * mk1[i]);
+        let k2 = solved(lu, &r1.blocks, c, &rhs2);
         // The error against the embedded Euler step, in tolerance units.
         let mut err: f64 = 0.0;
         for i in 0..NX {
@@ -367,12 +358,16 @@ pub fn rk4<K>(
     Step { x: out, flows }
 }
 
-/// Solve the main block of `r` with `W⁻¹`, in place.
+/// `k` with `W k = r`: the main block by `W⁻¹`, the solar parts by their 2 × 2 blocks.
 #[inline(always)]
-fn solve(w_inv: &Mat, r: &mut [f64; NX]) {
+fn solved(w_inv: &Mat, blocks: &SolarBlocks, c: f64, r: &[f64; NX]) -> [f64; NX] {
     let main: &[f64; N_MAIN] = r[..N_MAIN].try_into().expect("N_MAIN ≤ NX");
     let v = dense::mul(w_inv, main);
-    r[..N_MAIN].copy_from_slice(&v);
+    let mut k = [0.0; NX];
+    k[..N_MAIN].copy_from_slice(&v);
+    k[T_SOL..].copy_from_slice(&r[T_SOL..]);
+    blocks.solve(c, &mut k[T_SOL..]);
+    k
 }
 
 const _: () = assert!(T_SOL + N_SOL == NX && T_SOL == N_MAIN);
