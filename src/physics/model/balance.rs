@@ -59,6 +59,10 @@ pub(super) struct Inputs<'a> {
     pub(super) h_out: f64,
     /// Air speed over the body (vehicle and wind), m/s.
     pub(super) v_air_mps: f64,
+    /// The model's discrete state: the gear, and the body's attitude (pitch, roll), degrees
+    /// (shown only). The continuous state is `eval`'s own argument.
+    pub(super) gear: usize,
+    pub(super) attitude_deg: (f64, f64),
     /// The controller's commands and integral rate held as they are (the solver's Jacobian
     /// differentiates the plant, not the control law's switches: a command that jumps at the
     /// set-point would make it a spike).
@@ -118,17 +122,16 @@ struct Controls {
     rates: [f64; 4],
 }
 
-/// The controller at state `s` (manual settings, auto, off) with what its sensors see.
+/// The controller at state `x` (manual settings, auto, off) with what its sensors see.
 #[inline(always)]
 fn controls(
     p: &ModelParams,
     d: &Derived,
     parked: bool,
-    s: &State,
+    x: &Vars,
     cabin: Air,
     frozen: Option<(control::Commands, f64)>,
 ) -> Controls {
-    let x = &s.x;
     let ice = p.vehicle.powertrain == Powertrain::Ice;
     let sensed = if frozen.is_none() && p.control.mode == ControlMode::Auto {
         let t_c = cabin.t_c;
@@ -189,20 +192,19 @@ fn controls(
 /// The controller's commands at state `s` (the actuators start at them).
 pub(super) fn commands_at(p: &ModelParams, d: &Derived, s: &State) -> control::Commands {
     let cabin = Air::from_hw(s.x.h_cabin_j_kg, s.x.w_cabin);
-    controls(p, d, false, s, cabin, None).cmd
+    controls(p, d, false, &s.x, cabin, None).cmd
 }
 
-/// Every flux at state `s`, into `dst`.
+/// Every flux at continuous state `x`, into `dst`.
 #[inline(always)]
-pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
+pub(super) fn eval(i: &Inputs, x: &Vars, dst: &mut Eval) {
     let (p, d, k, sol) = (i.p, i.d, i.k, i.sol);
-    let x = &s.x;
     let (h_c, w_c, c_c) = (x.h_cabin_j_kg, x.w_cabin, x.c_co2);
     let cabin = Air::from_hw(h_c, w_c);
     let t_c = cabin.t_c;
     let amb = d.amb;
     let ice = p.vehicle.powertrain == Powertrain::Ice;
-    let ctl = controls(p, d, k.parked, s, cabin, i.frozen);
+    let ctl = controls(p, d, k.parked, x, cabin, i.frozen);
     dst.controls = (ctl.cmd, ctl.pi_rate);
     // The right-hand side by name; the solver takes it as a vector (the end of this function).
     let mut r_ = Vars::default();
@@ -213,7 +215,7 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     // The HVAC loop first: the defroster's share of what it discharges blows onto the
     // windshield (floor mode). The ideal mode holds against the walls' heat, so it runs
     // after them; it has no ducts and no defroster.
-    let lp_real = (!i.ideal).then(|| hvac_loop(i, s, &ctl, cabin, m_inf, 0.0, ice));
+    let lp_real = (!i.ideal).then(|| hvac_loop(i, x, &ctl, cabin, m_inf, 0.0, ice));
     let jet = defrost_jet(d, &ctl, lp_real.as_ref(), t_c);
 
     // Walls: what each inner surface pushes into the cabin (air and interior mass); the solar
@@ -234,7 +236,7 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     let q_mass = d.interior.to_air_w(x.t_mass_c, t_c);
 
     // Powertrain heat through firewall and tunnel (ICE).
-    let (rpm, q_exh, q_eng) = firewall(i, s, t_c, ice);
+    let (rpm, q_exh, q_eng) = firewall(i, x, t_c, ice);
 
     let q_ven = ventilation::load_w(m_inf, amb.h_j_kg, h_c);
 
@@ -243,7 +245,7 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     let q_other = q_met + q_dir + q_dif + q_ref + q_amb + q_exh + q_eng + q_ven;
     let lp = match lp_real {
         Some(lp) => lp,
-        None => hvac_loop(i, s, &ctl, cabin, m_inf, q_other, ice),
+        None => hvac_loop(i, x, &ctl, cabin, m_inf, q_other, ice),
     };
     let p_wheel = p.vehicle.road_load_n(k.speed_mps, k.accel_mps2, k.grade) * k.speed_mps;
     let cost = costs(i, &lp, ctl.cop, p_wheel, ice, k.parked);
@@ -265,7 +267,7 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
 
     // What crossed the boundary, and what a consumer sees.
     let m_fresh = (1.0 - r) * m;
-    let boundary = boundary(d, sol, s, walls.q_out_w, q_exh, q_eng, m_inf, m_fresh, &lp);
+    let boundary = boundary(d, sol, x, walls.q_out_w, q_exh, q_eng, m_inf, m_fresh, &lp);
     let loads = Loads::new(
         q_met,
         q_dir,
@@ -291,7 +293,7 @@ pub(super) fn eval(i: &Inputs, s: &State, dst: &mut Eval) {
     (o.vent, o.evap_out, o.ac) = (lp.vent_shown, lp.evap_out, lp.ac);
     (o.t_glass_in_c, o.film_g_m2) = (glass.t_inner_c, glass.film_g_m2);
     o.glass_condensing = glass.condensing;
-    o.show_state(s, amb.t_c);
+    o.show_state(x, i.gear, i.attitude_deg, amb.t_c);
     (o.fan_kg_s, o.blend, o.recirc_frac) = (ctl.fan_kg_s, ctl.blend, ctl.recirc_frac);
 }
 
@@ -355,15 +357,15 @@ fn hvac_store_rates(
 /// Engine speed, and the exhaust and engine heat through tunnel and firewall, W (ICE; none
 /// while parked, the engine off).
 #[inline(always)]
-fn firewall(i: &Inputs, s: &State, t_c: f64, ice: bool) -> (f64, f64, f64) {
+fn firewall(i: &Inputs, x: &Vars, t_c: f64, ice: bool) -> (f64, f64, f64) {
     let (p, d, k) = (i.p, i.d, i.k);
     let rpm = if k.parked {
         0.0
     } else {
-        p.vehicle.rpm(s.gear, k.speed_mps)
+        p.vehicle.rpm(i.gear, k.speed_mps)
     };
     let (q_exh, q_eng) = if ice && !k.parked {
-        d.firewall.heat_w(rpm, t_c, s.x.t_coolant_c)
+        d.firewall.heat_w(rpm, t_c, x.t_coolant_c)
     } else {
         (0.0, 0.0)
     };
@@ -478,7 +480,7 @@ fn flows(loads: Loads, lp: &LoopOut, c: &economy::Costs, p_wheel: f64, b: Bounda
 #[inline(always)]
 fn hvac_loop(
     i: &Inputs,
-    s: &State,
+    x: &Vars,
     c: &Controls,
     cabin: Air,
     m_inf: f64,
@@ -515,7 +517,6 @@ fn hvac_loop(
         ideal_loop(i, m, cabin, blown, m_inf, q_other_w, &mut o);
         return o;
     }
-    let x = &s.x;
     let ev = c.coil.solve(&EvapIn {
         m_dot_kg_s: m,
         inlet: blown,
@@ -681,7 +682,7 @@ fn ideal_source_w(i: &Inputs, m: f64, cabin: Air, blown: Air, m_inf: f64, q_othe
 fn boundary(
     d: &Derived,
     sol: &Solar,
-    s: &State,
+    x: &Vars,
     q_out_w: f64,
     q_exh: f64,
     q_eng: f64,
@@ -690,7 +691,7 @@ fn boundary(
     lp: &LoopOut,
 ) -> Boundary {
     let (amb, people) = (&d.amb, &d.people);
-    let (h_c, w_c, c_c) = (s.x.h_cabin_j_kg, s.x.w_cabin, s.x.c_co2);
+    let (h_c, w_c, c_c) = (x.h_cabin_j_kg, x.w_cabin, x.c_co2);
     let m_out = m_fresh + m_inf;
     let loop_boundary = m_fresh * amb.h_j_kg - m_fresh * h_c + lp.p_blower_w + lp.q_heater_w
         - lp.q_evap_w

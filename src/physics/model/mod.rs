@@ -171,20 +171,20 @@ pub struct StepOut {
 }
 
 impl StepOut {
-    /// The state's own values (the flows are filled by the evaluation).
+    /// The state's own values: the continuous `x`, the gear and the body's attitude (pitch,
+    /// roll), degrees (the flows are filled by the evaluation).
     #[inline(always)]
-    fn show_state(&mut self, s: &State, t_amb_c: f64) {
-        self.w_cabin = s.w_cabin();
-        self.c_co2 = s.c_co2();
-        self.t_mass_c = s.t_mass_c();
-        self.t_surf_c = s.t_surf_c();
-        self.t_skin_c = s.t_skin_c();
-        self.t_coolant_c = s.t_coolant_c();
-        self.t_coil_c = s.t_evap_c();
-        self.t_duct_c = s.t_duct_c();
-        self.gear = s.gear;
-        self.pitch_deg = s.pitch_deg;
-        self.roll_deg = s.roll_deg;
+    fn show_state(&mut self, x: &Vars, gear: usize, attitude_deg: (f64, f64), t_amb_c: f64) {
+        self.w_cabin = x.w_cabin;
+        self.c_co2 = x.c_co2;
+        self.t_mass_c = x.t_mass_c;
+        self.t_surf_c = x.t_surf_c;
+        self.t_skin_c = x.t_skin_c;
+        self.t_coolant_c = x.t_coolant_c;
+        self.t_coil_c = x.t_evap_c;
+        self.t_duct_c = x.t_duct_c;
+        self.gear = gear;
+        (self.pitch_deg, self.roll_deg) = attitude_deg;
         self.t_amb_c = t_amb_c;
     }
 }
@@ -1039,11 +1039,11 @@ fn evaluate_with(
         sol,
         h_out,
         v_air_mps: v,
+        gear: st.gear,
+        attitude_deg: (st.pitch_deg, st.roll_deg),
         frozen,
     };
-    let s = State {
-        x: Vars::from_vec(x),
-        ..*st
-    };
-    eval(&inputs, &s, dst);
+    // The evaluation reads the continuous state by name (the one mapping), the discrete
+    // parts from `inputs`.
+    eval(&inputs, &Vars::from_vec(x), dst);
 }
