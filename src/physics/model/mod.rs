@@ -936,17 +936,16 @@ impl Model {
                 let suggest = self.solver.tau_next.min(remaining);
                 let mut tau = remaining / (remaining / suggest).ceil().max(1.0);
                 let step = loop {
-                    let kb = kin(tau);
-                    let (p, d, st, memo) = (&self.params, &self.d, &self.state, &self.solar_memo);
-                    let hc = &mut self.h_cache;
-                    let frozen = Some(e1.controls);
-                    let mut f = |xx: &[f64; NX], stage: solver::Stage| {
-                        let (k, fz) = match stage {
-                            solver::Stage::End => (kb, None),
-                            solver::Stage::Jacobian => (*ka, frozen),
-                        };
-                        evaluate_with(p, d, st, memo, hc, xx, &k, fz, tmp);
-                        Rhs::of(tmp)
+                    let mut f = Stages {
+                        p: &self.params,
+                        d: &self.d,
+                        st: &self.state,
+                        memo: &self.solar_memo,
+                        hc: &mut self.h_cache,
+                        ka: *ka,
+                        kb: kin(tau),
+                        frozen: e1.controls,
+                        dst: &mut *tmp,
                     };
                     match self.solver.try_step(x, mass, &r1, tau, &mut f) {
                         Ok(st) => break st,
@@ -1008,6 +1007,34 @@ impl Model {
             ));
         }
         Ok(())
+    }
+}
+
+/// The evaluations of one ROS2 step: at its end (stage 2, kinematics `kb`) and near its
+/// start for the Jacobian (kinematics `ka`, the controller's commands held at `frozen`).
+struct Stages<'a> {
+    p: &'a ModelParams,
+    d: &'a Derived,
+    st: &'a State,
+    memo: &'a Option<(f64, Solar)>,
+    hc: &'a mut HCache,
+    ka: Kinematics,
+    kb: Kinematics,
+    frozen: (control::Commands, f64),
+    dst: &'a mut Eval,
+}
+
+impl solver::Evaluate for Stages<'_> {
+    #[inline(always)]
+    fn at(&mut self, x: &[f64; NX], stage: solver::Stage) -> Rhs {
+        let (k, fz) = match stage {
+            solver::Stage::End => (&self.kb, None),
+            solver::Stage::Jacobian => (&self.ka, Some(self.frozen)),
+        };
+        evaluate_with(
+            self.p, self.d, self.st, self.memo, self.hc, x, k, fz, self.dst,
+        );
+        Rhs::of(self.dst)
     }
 }
 

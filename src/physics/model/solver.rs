@@ -107,6 +107,14 @@ pub enum Stage {
     Jacobian,
 }
 
+/// The model's right-hand side as the solver asks for it: at a state, at a stage. A trait
+/// rather than a closure so that its method is inlined into the step (and so into the
+/// engine's AVX2 variant): a closure called from two places was left a function of its own,
+/// compiled for the baseline instruction set, for half of all evaluations.
+pub trait Evaluate {
+    fn at(&mut self, x: &[f64; NX], stage: Stage) -> Rhs;
+}
+
 /// What a step did.
 pub struct Step {
     /// The new state's continuous part.
@@ -185,7 +193,7 @@ impl Ros2 {
         m: &[f64; N_MAIN],
         r1: &Rhs,
         tau: f64,
-        eval: &mut impl FnMut(&[f64; NX], Stage) -> Rhs,
+        eval: &mut impl Evaluate,
     ) -> Result<Step, f64> {
         if !self.jac_ok || self.jac_age_s > JAC_MAX_AGE_S {
             self.jacobian(x, r1, eval);
@@ -212,7 +220,7 @@ impl Ros2 {
         let k1 = solved(lu, &r1.blocks, c, &r1.f);
         // Stage 2 at the Euler prediction of the end.
         let x2: [f64; NX] = std::array::from_fn(|i| x[i] + tau * k1[i]);
-        let r2 = eval(&x2, Stage::End);
+        let r2 = eval.at(&x2, Stage::End);
         let mut mk1 = k1;
         for (v, mi) in mk1[..N_MAIN].iter_mut().zip(m) {
             *v *= mi;
@@ -277,18 +285,13 @@ impl Ros2 {
     /// The Jacobian of `f` and of the flows over the main states by forward differences
     /// from `r1` at `x`.
     #[inline(always)]
-    fn jacobian(
-        &mut self,
-        x: &[f64; NX],
-        r1: &Rhs,
-        eval: &mut impl FnMut(&[f64; NX], Stage) -> Rhs,
-    ) {
+    fn jacobian(&mut self, x: &[f64; NX], r1: &Rhs, eval: &mut impl Evaluate) {
         for j in 0..N_MAIN {
             let delta = 1e-7 * x[j].abs().max(SCALE[j]);
             let mut xp = *x;
             xp[j] += delta;
             let delta = xp[j] - x[j];
-            let rp = eval(&xp, Stage::Jacobian);
+            let rp = eval.at(&xp, Stage::Jacobian);
             for i in 0..N_MAIN {
                 self.jac[(i, j)] = (rp.f[i] - r1.f[i]) / delta;
             }
