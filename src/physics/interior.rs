@@ -37,8 +37,7 @@ impl InteriorMass {
     }
 }
 
-const SIGMA_W_M2K4: f64 = 5.670_374_419e-8;
-const K0: f64 = 273.15;
+use super::radiation::h_rad_exact_w_m2k;
 
 /// Temperature of a thin sunlit skin (a dashboard top, the parcel shelf), °C, at its
 /// quasi-steady balance: what it absorbs, `absorbed_w_m2`, leaves by convection to the air
@@ -59,12 +58,10 @@ pub fn sunlit_surface_c(
     emissivity: f64,
     u_back_w_m2k: f64,
 ) -> f64 {
-    let t_r_k = t_rad_c + K0;
     let mut t_c = t_rad_c;
     for _ in 0..4 {
         // ε σ (T⁴ − T_r⁴) = h_r (T − T_r) with h_r = ε σ (T² + T_r²)(T + T_r).
-        let t_k = t_c + K0;
-        let h_r = emissivity * SIGMA_W_M2K4 * (t_k * t_k + t_r_k * t_r_k) * (t_k + t_r_k);
+        let h_r = h_rad_exact_w_m2k(emissivity, t_c, t_rad_c);
         t_c = (absorbed_w_m2 + h_c_w_m2k * t_air_c + h_r * t_rad_c + u_back_w_m2k * t_bulk_c)
             / (h_c_w_m2k + h_r + u_back_w_m2k);
     }
@@ -74,6 +71,9 @@ pub fn sunlit_surface_c(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::radiation::SIGMA_W_M2K4;
+
+    const K0: f64 = 273.15;
 
     /// The skin's balance holds with the exact fourth powers (not the linearisation), and
     /// without sun a skin among surroundings at one temperature is at that temperature.

@@ -5,7 +5,7 @@
 //! names in messages, the dense block) uses them.
 
 use crate::physics::psychro::t_from_h;
-use crate::physics::surface::{N_SURF, Surface};
+use crate::physics::surface::{N_SURF, SOLAR_PARTS, Surface};
 
 /// Cabin air enthalpy, J per kg dry air.
 pub const H_CABIN: usize = 0;
@@ -44,7 +44,7 @@ pub const N_MAIN: usize = RECIRC + 1;
 /// solves them as 2 × 2 blocks below the dense one.
 pub const T_SOL: usize = N_MAIN;
 /// How many solar parts there are.
-pub const N_SOL: usize = 3 * 2 * N_SURF;
+pub const N_SOL: usize = SOLAR_PARTS;
 /// The glass surfaces, which can fog (`Vars::film_kg` in this order).
 pub const GLASS: [Surface; N_GLASS] = [Surface::Windshield, Surface::RearGlass, Surface::SideGlass];
 pub const N_GLASS: usize = 3;
