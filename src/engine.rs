@@ -880,6 +880,7 @@ impl Engine {
         let (s, pose) = self.last_kinematics();
         let cond = &self.model.params().condensation;
         let t_dew_c = psychro::dew_point_c(psychro::pw_from_w(o.w_cabin, p));
+        let comfort = self.model.comfort(&o);
         Signals {
             time_s: self.last_t_s,
             speed_mps: s.speed_mps,
@@ -908,8 +909,8 @@ impl Engine {
                 .params()
                 .vehicle
                 .wheel_loads_n(s.accel_mps2, pose.a_lat_mps2),
-            comfort: self.model.comfort(&o),
-            t_sunlit_c: self.model.sunlit_surface_c(&o),
+            comfort,
+            t_sunlit_c: self.model.sunlit_surface_seeing_c(&o, comfort.t_mrt_c),
             out: o,
         }
     }

@@ -33,7 +33,8 @@ pub enum Figure {
     /// The hottest interior surface at the end, °C: the sunlit skin (a dashboard top or the
     /// parcel shelf in the beam, `Model::sunlit_surface_c`) or the bulk, whichever is hotter.
     InteriorEnd(usize),
-    /// The hottest node (cabin air, interior, any surface) at any step, °C.
+    /// The hottest temperature the model keeps (cabin air, interior and its sunlit skin,
+    /// every wall's inner node and outer skin) at any step, °C.
     HottestNode(usize),
     /// HVAC's share of the battery energy, % (`ev_range_penalty_pct`).
     EvHvacShare(usize),

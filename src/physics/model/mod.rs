@@ -637,6 +637,12 @@ impl Model {
     /// (or before the first step) the skin settles between the air, its surroundings and
     /// the bulk.
     pub fn sunlit_surface_c(&self, o: &StepOut) -> f64 {
+        self.sunlit_surface_seeing_c(o, self.mean_radiant_c(o))
+    }
+
+    /// [`sunlit_surface_c`](Self::sunlit_surface_c) with the mean radiant temperature
+    /// `t_mrt_c` already known (the signals have it from the comfort assessment).
+    pub fn sunlit_surface_seeing_c(&self, o: &StepOut, t_mrt_c: f64) -> f64 {
         let c = &self.params.cabin;
         let e_w_m2 = match &self.solar_memo {
             Some((_, sol)) => {
@@ -648,7 +654,7 @@ impl Model {
         crate::physics::interior::sunlit_surface_c(
             c.sunlit_absorptance * e_w_m2,
             o.t_cabin_c,
-            self.mean_radiant_c(o),
+            t_mrt_c,
             o.t_mass_c,
             c.h_in_w_m2k,
             self.params.radiation.emissivity_interior,
