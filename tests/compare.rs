@@ -327,7 +327,7 @@ fn an_auto_variant_shows_what_the_controller_ran() {
     compare::run(&o).unwrap();
     let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
     let b = csv_means(&dir.join("B.csv"));
-    let row_b = &report[report.find("<td><b>B</b></td>").unwrap()..];
+    let row_b = &report[report.find("<td class=w><b>B</b></td>").unwrap()..];
     let row_b = &row_b[..row_b.find("</tr>").unwrap()];
     let number_after = |s: &str, key: &str| -> f64 {
         let at = s.find(key).unwrap_or_else(|| panic!("{key} in {s}")) + key.len();
@@ -356,6 +356,42 @@ fn an_auto_variant_shows_what_the_controller_ran() {
         report.contains("B's HVAC ran differently: blower"),
         "verdict"
     );
+}
+
+/// The mechanism names what moved the cabin. Recirculation in manual mode with another
+/// convection model beside it: the coil holds the vents (the same vent temperature), so the
+/// HVAC's heat flow into the cabin barely moves, against the wrong way, while the outside
+/// film moves the other loads; the cabin follows those, which the report used to attribute
+/// to the HVAC ("so the cabin air follows the HVAC").
+#[test]
+fn the_mechanism_names_the_loads_that_moved_the_cabin() {
+    let dir = crate::common::tmp("mech_follows");
+    let o = CompareOptions {
+        cycle: "us06".into(),
+        sets: vec!["ambient.t_c=35".into()],
+        variants: vec![
+            Variant::parse("A", "convection.model=constant").unwrap(),
+            Variant::parse("B", "hvac.recirc=true").unwrap(),
+        ],
+        out: Some(dir.clone()),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    let res = compare::run(&o).unwrap();
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let (ma, mb) = (csv_means(&dir.join("A.csv")), csv_means(&dir.join("B.csv")));
+    let d_hvac = mb["q_hvac_w"] - ma["q_hvac_w"];
+    let t = row(&res, "cabin T final, °C");
+    // The premise, from the CSVs: the cabin went one way, the HVAC's own flow the other.
+    assert!(t[1] < t[0] && d_hvac > 0.0, "{t:?} {d_hvac}");
+    assert!((mb["t_vent_c"] - ma["t_vent_c"]).abs() < 1.0);
+    assert!(report.contains("B's HVAC ran differently"), "cause");
+    assert!(!report.contains("follows the HVAC"), "misattributed");
+    assert!(
+        report.contains("the cabin air follows the other loads, not the HVAC (the vents are"),
+        "mechanism"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -110,7 +110,7 @@ pub(super) fn report_html(
         };
         let _ = writeln!(
             o,
-            "<tr><td><b>{}</b></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+            "<tr><td class=w><b>{}</b></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
              <td class=n>{:.1} °C, {:.0} % RH</td><td>{}</td><td class=n>{}</td><td class=w>{}</td><td class=w>{}</td><td class=n>{:.1} °C</td></tr>",
             html(&label(i, &r.variant.name)),
             html(&sets_text(&r.variant)),

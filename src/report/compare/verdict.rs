@@ -243,10 +243,29 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         String::new()
     };
     if hvac_ran_differently {
+        // The cabin follows the HVAC only when the HVAC's own change is the larger and moves
+        // it the way it went; otherwise the other loads moved it (e.g. recirculation in
+        // manual mode: the coil holds the vents, so it changes the coil's load, and the
+        // cabin moves with whatever else differs).
+        let hvac_leads = d_hvac.abs() >= d_loads.abs() && (dt.abs() < 0.005 || d_hvac * dt > 0.0);
+        let follows = if hvac_leads {
+            "the cabin air follows the HVAC".to_string()
+        } else {
+            let vents = if (rb.t_vent_c - ra.t_vent_c).abs() < 1.0 {
+                format!(
+                    " (the vents are within {:.2} K of each other: the HVAC's change is in \
+                     what its coil takes from the intake, not in what reaches the cabin)",
+                    (rb.t_vent_c - ra.t_vent_c).abs()
+                )
+            } else {
+                String::new()
+            };
+            format!("the cabin air follows the other loads, not the HVAC{vents}")
+        };
         let _ = write!(
             p,
             "the HVAC's own heat flow changes by {} while the other loads change by {} net, so \
-             the cabin air follows the HVAC: it ends {}.",
+             {follows}: it ends {}.",
             signed(d_hvac, 0, "W"),
             signed(d_loads, 0, "W"),
             ended(dt)
