@@ -92,8 +92,7 @@ fn table_equals_the_play_a_user_types() {
 
 #[test]
 fn outputs_and_figures_for_every_variant() {
-    let dir = std::env::temp_dir().join(format!("cabin-compare-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = crate::common::tmp("outputs-figures");
     compare::run(&opts(Some(dir.clone()))).unwrap();
     for f in [
         "A.csv",

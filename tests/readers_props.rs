@@ -27,9 +27,9 @@ fn shipped(name: &str) -> Vec<String> {
 
 /// A file for one case of one property.
 fn case_file(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cabin-readers-props-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| crate::common::tmp("readers-props"))
+        .join(name)
 }
 
 /// The edges a file may have, as bytes.

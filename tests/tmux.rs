@@ -138,8 +138,7 @@ fn keys_change_the_screen_and_q_restores_the_terminal() {
 
 #[test]
 fn sigterm_restores_the_terminal_and_flushes_the_trace() {
-    let dir = std::env::temp_dir().join(format!("cabin-tmux-term-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tmp("tmux-term");
     let csv = dir.join("t.csv");
     let t = Tmux::new(
         "term",
@@ -166,9 +165,7 @@ fn sigterm_restores_the_terminal_and_flushes_the_trace() {
 /// writes nothing to the dead terminal (no panic, no abort) and says SIGHUP in its status.
 #[test]
 fn a_hang_up_keeps_the_trace_and_the_recording() {
-    let dir = std::env::temp_dir().join(format!("cabin-tmux-hup-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tmp("tmux-hup");
     // The shell ignores the hang-up so it can wait for cabin and write down its status
     // (cabin installs its own handler, which an inherited "ignore" does not disable).
     let t = Tmux::new(
@@ -213,9 +210,7 @@ fn a_hang_up_keeps_the_trace_and_the_recording() {
 /// was the header alone).
 #[test]
 fn a_restart_keeps_the_trace_in_numbered_files() {
-    let dir = std::env::temp_dir().join(format!("cabin-tmux-restart-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tmp("tmux-restart");
     let t = Tmux::new(
         "restart",
         &format!(
@@ -254,9 +249,7 @@ fn a_restart_keeps_the_trace_in_numbered_files() {
 /// --script` with nothing else replays every run byte for byte as the live traces have it.
 #[test]
 fn a_recorded_session_replays_itself() {
-    let dir = std::env::temp_dir().join(format!("cabin-tmux-session-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tmp("tmux-session");
     std::fs::write(dir.join("cabin-session.toml"), "# someone's\n").unwrap();
     let t = Tmux::new(
         "session",
@@ -337,9 +330,7 @@ fn a_recorded_session_replays_itself() {
 /// `-icanon -echo`, with the cursor hidden on the alternate screen.)
 #[test]
 fn a_hang_up_with_the_terminal_still_there_restores_it() {
-    let dir = std::env::temp_dir().join(format!("cabin-tmux-hup-tty-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::tmp("tmux-hup-tty");
     let t = Tmux::new(
         "hup-tty",
         &format!(

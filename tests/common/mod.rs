@@ -15,13 +15,37 @@ pub fn cabin(dir: &Path, args: &[&str]) -> Output {
     command(dir, args).output().expect("runs")
 }
 
-/// A fresh directory for one test, named after its suite, the test and this process.
+/// A fresh directory for one test, named after its suite, the test and this process. The
+/// first call removes what earlier runs of the suite left (a test that fails, or one that
+/// keeps its files, leaves its directory behind: ≈ 40 MB a run once piled up in /tmp).
 pub fn tmp(name: &str) -> PathBuf {
+    static SWEPT: std::sync::Once = std::sync::Once::new();
     let suite = env!("CARGO_CRATE_NAME");
+    SWEPT.call_once(|| remove_stale(&format!("cabin-{suite}-")));
     let d = std::env::temp_dir().join(format!("cabin-{suite}-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+/// Remove the temporary directories `PREFIX…-PID` of suite processes no longer running
+/// (Linux: a live process has /proc/PID; elsewhere nothing is removed).
+fn remove_stale(prefix: &str) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(std::env::temp_dir()) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let pid = name.rsplit('-').next().and_then(|p| p.parse::<u32>().ok());
+        if let Some(pid) = pid.filter(|_| name.starts_with(prefix)) {
+            if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = std::fs::remove_dir_all(e.path());
+            }
+        }
+    }
 }
 
 /// Its standard error as text.
