@@ -406,19 +406,15 @@ fn drying_the_cabin_to_zero_humidity_runs() {
         args.push("--set".into());
         args.push(s.into());
     }
-    let dir = std::env::temp_dir();
+    let dir = crate::common::tmp("dry-to-zero");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_cabin"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(&args)
-        .args([
-            "--summary",
-            dir.join(format!("dry-{}.json", std::process::id()))
-                .to_str()
-                .unwrap(),
-        ])
+        .args(["--summary", dir.join("s.json").to_str().unwrap()])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A car whose engine makes more heat than its radiator sheds (a 50 t test mass, or no
