@@ -165,6 +165,38 @@ impl Instance {
     /// segment; without one the speed is held and the speed's change over the last
     /// communication step stands for the acceleration (lagging by that step, but summing
     /// to the speed's change: the powertrain gives the kinetic energy of the drive).
+    ///
+    /// A deceleration that stops the car inside the step stops it there: the step is two
+    /// pieces, slowing to rest in `v / |a|`, then standing (its speed 0, no acceleration),
+    /// so the distance is `v² / 2|a|`, as `cabin play` drives such a cycle. Returns the
+    /// pieces and their lengths.
+    fn pieces(&self, h_s: f64) -> Vec<(f64, Given)> {
+        let g = self.given(h_s);
+        let a = g.accel_mps2;
+        if !(self.set_by_importer[Input::Accel as usize] && a < 0.0) {
+            return vec![(h_s, g)];
+        }
+        let t_stop_s = g.speed_mps / -a;
+        if t_stop_s >= h_s {
+            return vec![(h_s, g)];
+        }
+        let standing = Given {
+            speed_mps: 0.0,
+            speed_end_mps: 0.0,
+            accel_mps2: 0.0,
+            ..g
+        };
+        // A stop within a nanosecond of the step's start is a car at rest.
+        if t_stop_s < 1e-9 {
+            return vec![(h_s, standing)];
+        }
+        let slowing = Given {
+            speed_end_mps: 0.0,
+            ..g
+        };
+        vec![(t_stop_s, slowing), (h_s - t_stop_s, standing)]
+    }
+
     fn given(&self, h_s: f64) -> Given {
         let speed_mps = self.inputs[Input::Speed as usize];
         let (accel_mps2, speed_end_mps) = if self.set_by_importer[Input::Accel as usize] {
@@ -191,8 +223,15 @@ impl Instance {
     fn set_input(&mut self, i: Input, v: f64) -> Result<(), String> {
         let (_, name, unit, range, _) = i.info();
         if !v.is_finite() {
-            return Err(format!("input {name} = {v}: not a number"));
+            return Err(format!("input {name} = {v}: not a finite number"));
         }
+        // Any negative irradiance means "not given" (the config's sun), as a weather record's
+        // missing-value marker (−999) does: it is held as −1.
+        let v = if matches!(i, Input::Dni | Input::Dhi) {
+            v.max(-1.0)
+        } else {
+            v
+        };
         if let Some((lo, hi)) = range
             && matches!(
                 i,
@@ -205,7 +244,10 @@ impl Instance {
             )
             && !(lo..=hi).contains(&v)
         {
-            return Err(format!("input {name} = {v}: allowed {lo} to {hi} {unit}"));
+            let unit = if unit == "1" { "" } else { unit };
+            return Err(format!("input {name} = {v}: allowed {lo} to {hi} {unit}")
+                .trim_end()
+                .to_string());
         }
         if self.run.is_some() {
             self.apply(i, v)?;
@@ -268,7 +310,8 @@ impl Instance {
                 "communication step {h} s: must be a positive number"
             ));
         }
-        let given = self.given(h);
+        let pieces = self.pieces(h);
+        let speed_mps = pieces[0].1.speed_mps;
         let run = self
             .run
             .as_mut()
@@ -279,11 +322,14 @@ impl Instance {
                 "fmi3DoStep at t = {t} s, but the FMU is at t = {now} s"
             ));
         }
-        let r = match run.advance_given(h, &given) {
-            State::Failed => Err(run.error().unwrap_or("the run failed").to_string()),
-            _ => Ok(()),
-        };
-        self.last_speed = Some((given.speed_mps, h));
+        let mut r = Ok(());
+        for (h_piece, given) in &pieces {
+            if run.advance_given(*h_piece, given) == State::Failed {
+                r = Err(run.error().unwrap_or("the run failed").to_string());
+                break;
+            }
+        }
+        self.last_speed = Some((speed_mps, h));
         self.refresh();
         r
     }
@@ -415,7 +461,9 @@ fn cstr_arg<'a>(p: *const c_char) -> Option<&'a CStr> {
     (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) })
 }
 
-/// Get or set values one by one, stopping at the first error.
+/// Get or set values one by one. Every value is tried: a refused one is reported (each
+/// error logged) and leaves its variable as it was, and the others still take effect, so
+/// what a call changes does not depend on the order of its references.
 fn each<T>(
     inst: &mut Instance,
     vrs: &[u32],
@@ -429,12 +477,13 @@ fn each<T>(
             values.len()
         ));
     }
+    let mut status = OK;
     for (&vr, v) in vrs.iter().zip(values.iter_mut()) {
         if let Err(e) = f(inst, vr, v) {
-            return inst.fail(&e);
+            status = inst.fail(&e);
         }
     }
-    OK
+    status
 }
 
 #[unsafe(no_mangle)]

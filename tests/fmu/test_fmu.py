@@ -232,7 +232,7 @@ def test_nan_input_is_an_error_and_the_run_goes_on(unzipped, md):
     with pytest.raises(FMICallException) as e:
         i.set("speed_mps", math.nan)
     assert e.value.status == 3
-    assert any("speed_mps = NaN" in m and "not a number" in m for m in i.log), i.log
+    assert any("speed_mps = NaN" in m and "not a finite number" in m for m in i.log), i.log
     with pytest.raises(FMICallException):
         i.set("t_amb_c", 90.0)
     assert any("ambient.t_c = 90" in m for m in i.log), i.log
@@ -288,3 +288,56 @@ def test_irradiance_out_of_range_is_an_error(unzipped, md):
         i.set("dni_w_m2", 5000.0)
     assert any("dni_w_m2 = 5000" in m and "allowed -1 to 1500 W/m2" in m for m in i.log), i.log
     i.fmu.freeInstance()
+
+
+def test_a_stop_inside_a_step_stops_there(unzipped, md, tmp_path):
+    # 5 m/s braking at 1 m/s² stops after 5 s and 12.5 m, whatever the step: one step of
+    # 10 s (it drove 25 m, the speed taken as linear to 0 over the whole step), two of 5 s,
+    # and `cabin play` on the same stop as a cycle.
+    cycle = tmp_path / "stop.csv"
+    cycle.write_text("time_s,speed_mps\n0,5\n5,0\n10,0\n")
+    ref = play(tmp_path, cycle)
+    for steps in ([10.0], [5.0, 5.0], [2.5, 7.5]):
+        i = Instance(unzipped, md, f"stop{len(steps)}")
+        i.start()
+        t = 0.0
+        for h in steps:
+            v = max(0.0, 5.0 - t)
+            i.set("speed_mps", v)
+            i.set("accel_mps2", -1.0 if v > 0.0 else 0.0)
+            i.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            t += h
+        assert abs(i.get("distance_m") - 12.5) < 1e-9, (steps, i.get("distance_m"))
+        assert abs(i.get("t_cabin_c") - ref["t_cabin_c"][-1]) <= 1e-4, steps
+        i.fmu.freeInstance()
+
+
+def test_one_refused_value_leaves_the_others_of_its_call_set(unzipped, md):
+    # An RH of 2 is refused; the blower and the ambient given with it in the same call are
+    # set, in either order (the values after the bad one used to be dropped).
+    for names, values in [(["fan_kg_s", "rh_amb", "t_amb_c"], [0.1, 2.0, 35.0]),
+                          (["t_amb_c", "rh_amb", "fan_kg_s"], [35.0, 2.0, 0.1])]:
+        i = Instance(unzipped, md, "multi")
+        i.start()
+        with pytest.raises(FMICallException):
+            i.fmu.setFloat64([i.vr[n] for n in names], values)
+        assert any("ambient.rh = 2" in m for m in i.log), i.log
+        i.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0)
+        assert i.get("t_amb_c") == 35.0 and i.get("fan_kg_s") == 0.1, names
+        assert i.get("rh_amb") == 0.5
+        i.fmu.freeInstance()
+
+
+def test_a_missing_value_marker_is_no_irradiance_given(unzipped, md):
+    # A weather record's −999 means "not given", as −1 does: the configured sun runs.
+    runs = {}
+    for dni in (-1.0, -999.0):
+        i = Instance(unzipped, md, "marker")
+        i.start()
+        i.set("dni_w_m2", dni)
+        i.set("dhi_w_m2", dni)
+        i.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=60.0)
+        runs[dni] = (i.get("t_cabin_c"), i.get("q_dir_w"))
+        assert not i.log, i.log
+        i.fmu.freeInstance()
+    assert runs[-999.0] == runs[-1.0] and runs[-1.0][1] > 100.0
