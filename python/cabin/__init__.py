@@ -34,7 +34,23 @@ def _sets(set):
         return []
     if isinstance(set, dict):
         return [f"{k}={_value(v)}" for k, v in set.items()]
+    if isinstance(set, str):
+        # One string: KEY=VALUE, or several separated by ";" or newlines (as the FMU's
+        # `set`), not its characters.
+        return [s.strip() for s in set.replace("\n", ";").split(";") if s.strip()]
     return [str(s) for s in set]
+
+
+def _whole(name, v, least, of="", one=""):
+    """A count the command line takes as a whole number: refused, as there, when it is not
+    one (2.9 laps used to run 2). `of`, `one`: what it counts, for the message ("of worker
+    threads", "worker thread")."""
+    whole = isinstance(v, int) or (isinstance(v, float) and v.is_integer())
+    if isinstance(v, bool) or not whole:
+        raise ValueError(f"{name}={v!r}: give a whole number{of}")
+    if v < least:
+        raise ValueError(f"{name}={v!r}: give at least {least}{one}")
+    return int(v)
 
 
 def _paths(config):
@@ -59,7 +75,7 @@ def play(cycle="lap", config=None, set=None, climate=None, rate=1.0, repeat=1,
     """
     names, columns, summary = _native.play(
         str(cycle), _paths(config), climate, _sets(set), os.fspath(cycles_dir),
-        float(rate), int(repeat))
+        float(rate), _whole("repeat", repeat, 1))
     return pl.DataFrame(dict(zip(names, columns))), json.loads(summary)
 
 
@@ -74,10 +90,11 @@ def sweep(cycle="lap", grid=None, config=None, set=None, climate=None, jobs=None
     cycles_ = [cycle] if isinstance(cycle, (str, os.PathLike)) else list(cycle)
     climates = [] if climate is None else [climate] if isinstance(climate, str) else list(climate)
     axes = [(k, [_value(v) for v in _values(vs)]) for k, vs in (grid or {}).items()]
-    if jobs is not None and int(jobs) < 1:
-        raise ValueError(f"jobs={jobs}: give at least 1 worker thread (or None for every core)")
+    if jobs is not None:
+        every = " (or None for every core)"
+        jobs = _whole("jobs", jobs, 1, " of worker threads" + every, " worker thread" + every)
     rows = _native.sweep([str(c) for c in cycles_], climates, _paths(config), _sets(set),
-                         axes, os.fspath(cycles_dir), int(jobs or os.cpu_count() or 1))
+                         axes, os.fspath(cycles_dir), jobs or os.cpu_count() or 1)
     records = []
     for run, cyc, clim, values, summary in rows:
         r = {"run": run, "cycle": cyc, "climate": clim}
@@ -96,7 +113,10 @@ def _values(vs):
 
 
 def _typed(v):
-    """A grid value as the sweep's CSV reads back: a number when it is one."""
+    """A grid value as the sweep's CSV reads back: a number when it is one, a bool for
+    true and false (as `set` takes them)."""
+    if v in ("true", "false"):
+        return v == "true"
     try:
         return float(v)
     except ValueError:
@@ -107,6 +127,12 @@ def keys(prefix=None):
     """Every settable key (those starting with ``prefix``): key, unit, default, what it
     allows, its range with the defaults (min, max), and config.toml's note."""
     rows = [k for k in _native.keys() if prefix is None or k[0].startswith(prefix)]
+    if prefix is not None and not rows:
+        # A typo: the command line's refusal, with its sections. The presets and the
+        # workbench's bindings are not keys set by value: the command line lists them.
+        refusal = _native.keys_refusal(str(prefix))
+        raise ValueError(refusal or f"keys({prefix!r}): no settable key starts with "
+                         f"`{prefix}`; `cabin keys {prefix}` lists what it names")
     return pl.DataFrame(
         {
             "key": [k[0] for k in rows],

@@ -137,6 +137,13 @@ fn keys() -> Vec<(
         .collect()
 }
 
+/// `cabin keys PREFIX`'s refusal of a prefix that names nothing (a typo), with its list of
+/// the sections; `None` when the prefix names something.
+#[pyfunction]
+fn keys_refusal(prefix: String) -> Option<String> {
+    cabin::cli::listing(Some(&prefix)).err()
+}
+
 /// The drive cycles (shipped and in `cycles_dir`) with their statistics, as JSON.
 #[pyfunction]
 fn cycles(cycles_dir: String) -> PyResult<String> {
@@ -150,6 +157,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(play, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(keys, m)?)?;
+    m.add_function(wrap_pyfunction!(keys_refusal, m)?)?;
     m.add_function(wrap_pyfunction!(cycles, m)?)?;
     Ok(())
 }

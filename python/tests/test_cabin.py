@@ -129,3 +129,40 @@ def test_a_grid_value_on_its_own_is_one_value_and_jobs_0_is_refused():
     with pytest.raises(ValueError, match="jobs=0: give at least 1 worker thread"):
         cabin.sweep(cycle="lap", jobs=0)
 
+
+
+def test_one_set_string_is_one_key_not_its_characters():
+    # set="hvac.ac=false" used to be split into characters ("--set h: expected KEY=VALUE").
+    _, off = cabin.play(cycle="lap", set="hvac.ac=false")
+    _, listed = cabin.play(cycle="lap", set=["hvac.ac=false"])
+    _, both = cabin.play(cycle="lap", set="hvac.ac=false; ambient.t_c=35")
+    _, on = cabin.play(cycle="lap")
+    assert off["e_compressor_kj"] == listed["e_compressor_kj"] == 0.0
+    assert on["e_compressor_kj"] > 0.0
+    assert both["t_amb_c"] == 35.0 and both["e_compressor_kj"] == 0.0
+
+
+def test_counts_that_are_not_whole_are_refused():
+    # repeat=2.9 used to run 2 laps; `cabin play --repeat 2.9` refuses it.
+    with pytest.raises(ValueError, match=r"repeat=2\.9: give a whole number"):
+        cabin.play(cycle="lap", repeat=2.9)
+    with pytest.raises(ValueError, match=r"jobs=1\.5: give a whole number of worker"):
+        cabin.sweep(cycle="lap", jobs=1.5)
+    _, s = cabin.play(cycle="lap", repeat=2.0)
+    _, one = cabin.play(cycle="lap")
+    assert abs(s["duration_s"] - 2 * one["duration_s"]) < 1e-9
+
+
+def test_a_key_prefix_that_names_nothing_is_refused_as_the_command_refuses_it():
+    # keys("hvca") used to be an empty table; `cabin keys hvca` exits 2 naming the sections.
+    with pytest.raises(ValueError, match="no key starts with `hvca`.*ambient"):
+        cabin.keys("hvca")
+    with pytest.raises(ValueError, match="cabin keys climates"):
+        cabin.keys("climates")
+    assert cabin.keys("hvac.").height > 10
+
+
+def test_a_bool_grid_column_is_bool():
+    df = cabin.sweep(cycle="lap", grid={"hvac.ac": [True, False]})
+    assert df["hvac.ac"].to_list() == [True, False]
+    assert df["e_compressor_kj"][0] > 0.0 and df["e_compressor_kj"][1] == 0.0
