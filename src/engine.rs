@@ -604,6 +604,12 @@ impl Engine {
         self.next_k
     }
 
+    /// Whether the kinematics come from outside ([`advance_given`](Self::advance_given)),
+    /// which evaluates the state reached after each of its steps.
+    pub fn is_given(&self) -> bool {
+        self.given.is_some()
+    }
+
     /// Evaluate the fluxes at the current state without advancing (fills `signals()` before
     /// the first step and after the last).
     pub fn peek(&mut self) {

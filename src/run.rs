@@ -816,15 +816,13 @@ impl<'o> Run<'o> {
         self.state()
     }
 
-    /// The script's events due at the current step, then a run of steps up to the next row,
-    /// event, 64-step block or `target`, with its outputs; the stop, pace and progress
-    /// checks at each block's end.
-    fn step_block(&mut self, target: u64) {
+    /// The script's events due at the current step, applied as one change (changes closer
+    /// than a step apart merge: in file order, the last of a key wins, one rebuild for them
+    /// all); a failing one is the run's failure.
+    fn apply_due_events(&mut self) {
         let dt = self.engine.dt_s();
         let t = step_time(self.engine.steps(), dt);
         let events = &self.plan_script.events;
-        // Every event due at this step, applied as one change (changes closer than a step
-        // apart merge: in file order, the last of a key wins, one rebuild for them all).
         let first = self.next_event;
         while self.next_event < events.len() && event_due(events[self.next_event].time_s, t, dt) {
             self.next_event += 1;
@@ -847,10 +845,19 @@ impl<'o> Run<'o> {
                     );
                 }
             }
-            if self.failure.is_some() {
-                return;
-            }
         }
+    }
+
+    /// The script's events due at the current step, then a run of steps up to the next row,
+    /// event, 64-step block or `target`, with its outputs; the stop, pace and progress
+    /// checks at each block's end.
+    fn step_block(&mut self, target: u64) {
+        self.apply_due_events();
+        if self.failure.is_some() {
+            return;
+        }
+        let dt = self.engine.dt_s();
+        let events = &self.plan_script.events;
         let wants_rows = self.csv.is_some() || self.observe.is_some();
         // A mirror, and a paced run, go one step at a time (a paced run waits after each:
         // paced only at a block's end, the last 1-63 steps of a run went at full speed and
@@ -969,10 +976,25 @@ impl<'o> Run<'o> {
         {
             self.failure = Some(e.to_string());
         }
-        if !self.interrupted && self.failure.is_none() && self.engine.finished() {
-            // The final instant, so the trace ends at the cycle's end (between two whole
-            // rows too). (A run stopped early ends on the row of its last step's start, which
-            // is what its signals show: its end state is not in the trace.)
+        let stopped = !self.engine.finished() && !self.engine.is_given();
+        if self.failure.is_none() && stopped {
+            // What was due at this instant is in force, as for the step that would have
+            // started here (a recording's change at the time it was left: live, the key
+            // press applied it before the quit).
+            self.apply_due_events();
+        }
+        let wants_rows = self.csv.is_some() || self.observe.is_some();
+        if self.failure.is_none() && wants_rows {
+            // The final instant, so the trace ends where the run ended: at the cycle's end
+            // (between two whole rows too), where a signal, the workbench or a recording's
+            // `until_s` left it. A row shows the signals of the step that starts at its
+            // instant, which a stopped run never takes: the state reached is evaluated here
+            // (as the engine does at a cycle's end, and after each step under given
+            // kinematics), or the trace ended a row short of the summary. A replay stopped by
+            // `until_s` ends the same way, so it stays the recording's trace byte for byte.
+            if stopped {
+                self.engine.peek();
+            }
             let s = self.engine.signals();
             if self.rows.take_end(s.time_s) {
                 if let Some(f) = self.observe.as_mut() {

@@ -236,6 +236,25 @@ fn play_stops_on_sigint_sigterm_and_sighup() {
         assert_eq!(s["interrupted"], true);
         let dur = s["duration_s"].as_f64().unwrap();
         assert!(dur > 10.0 && dur < 1369.0, "{dur}");
+        // The trace ends where the run stopped, on the summary's final state (it ended a
+        // row short: the summary at 42.0 s, the last row at 41.00).
+        let csv = fs::read_to_string(d.join("t.csv")).unwrap();
+        let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
+        let col = |name: &str| -> f64 {
+            let i = head.iter().position(|h| *h == name).unwrap();
+            last[i].parse().unwrap()
+        };
+        assert!(
+            (col("time_s") - dur).abs() < 0.005,
+            "{sig}: {} against {dur}",
+            col("time_s")
+        );
+        let t_final = s["t_cabin_final_c"].as_f64().unwrap();
+        assert!(
+            (col("t_cabin_c") - t_final).abs() < 1e-4,
+            "{sig}: {t_final}"
+        );
     }
 }
 

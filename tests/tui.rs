@@ -342,15 +342,19 @@ fn restart_and_new_cycle_keep_every_trace() {
     replay_plain("lap", &play_lap);
     let whole = std::fs::read_to_string(&play_lap).unwrap();
     let first = std::fs::read_to_string(&live).unwrap();
-    // Steps 0..345: rows at 0 … 34 s, the header first.
-    assert_eq!(crate::common::whole_rows(&first), 35);
-    assert!(whole.starts_with(&first), "run 1 is not play's first rows");
+    // Steps 0..345: rows at 0 … 34 s (the header first), then the state it was left in, at
+    // 34.5 s, which the whole run has no row for.
+    assert_eq!(crate::common::whole_rows(&first), 36);
+    let (head, left) = first.trim_end().rsplit_once('\n').unwrap();
+    assert!(whole.starts_with(head), "run 1 is not play's first rows");
+    assert!(left.starts_with("34.50,"), "{left}");
     assert_eq!(
         std::fs::read_to_string(dir.join("live-2.csv")).unwrap(),
         whole
     );
     let third = std::fs::read_to_string(dir.join("live-3.csv")).unwrap();
-    assert_eq!(crate::common::whole_rows(&third), 10);
+    // 100 steps: rows at 0 … 9 s and the 10 s it was left at, which is play's own row there.
+    assert_eq!(crate::common::whole_rows(&third), 11);
     let play_udds = dir.join("udds.csv");
     replay_plain("udds", &play_udds);
     assert!(
@@ -360,9 +364,9 @@ fn restart_and_new_cycle_keep_every_trace() {
     );
     let note = a.outputs_note().unwrap();
     for want in [
-        "live.csv (run 1: 35 rows, partial: lap to 34.5 s of 112 s)",
+        "live.csv (run 1: 36 rows, partial: lap to 34.5 s of 112 s)",
         "live-2.csv (run 2: 114 rows, complete)",
-        "live-3.csv (run 3: 10 rows, partial: udds to 10.0 s of 1369 s)",
+        "live-3.csv (run 3: 11 rows, partial: udds to 10.0 s of 1369 s)",
     ] {
         assert!(note.contains(want), "`{want}` not in {note}");
     }
