@@ -512,11 +512,15 @@ impl ConfigBuilder {
                     insert_path(&mut one, key, value.clone());
                     merge(&mut probe, one);
                     if let Err(e1) = Value::Table(probe).try_into::<Config>() {
-                        return format!(
-                            "{}: `{key}` = {value}: {}",
-                            self.origin(key),
-                            plain_type_error(e1.message())
-                        );
+                        let mut why = plain_type_error(e1.message());
+                        // A choice given as a number: serde's "string or map" (an enum's
+                        // forms) means nothing to a user; its choices do.
+                        if why.starts_with("expected string or map")
+                            && let Some(k) = crate::cli::keys().into_iter().find(|k| k.key == *key)
+                        {
+                            why = format!("expected one of {}", k.allowed);
+                        }
+                        return format!("{}: `{key}` = {value}: {why}", self.origin(key));
                     }
                 }
                 e.message().to_string()
@@ -528,6 +532,19 @@ impl ConfigBuilder {
                 format!("{}: {msg}", self.origin(key))
             } else {
                 msg
+            }
+        })?;
+        // `[tui.keys]` is checked with the rest, whichever command runs (a bad binding used
+        // to pass `play` and stop only `tui`, without its file and line).
+        crate::tui::keymap::Keymap::new(&cfg.tui.keys).map_err(|msg| {
+            let given = self.origins.iter().rev().find(|(k, _, _)| {
+                k.strip_prefix("tui.keys.").is_some_and(|action| {
+                    msg.starts_with(&format!("{k}:")) || msg.contains(&format!("`{action}`"))
+                })
+            });
+            match given {
+                Some((k, _, _)) => format!("{}: {msg}", self.origin(k)),
+                None => msg,
             }
         })?;
         Ok(cfg)
@@ -584,10 +601,26 @@ fn suggest(base: &Table, key: &str) -> String {
     let (section, _) = key.rsplit_once('.').unwrap_or(("", key));
     let mut cur = base;
     if !section.is_empty() {
+        let mut path = Vec::new();
         for p in section.split('.') {
             match cur.get(p) {
-                Some(Value::Table(t)) => cur = t,
-                _ => return String::new(),
+                Some(Value::Table(t)) => {
+                    cur = t;
+                    path.push(p);
+                }
+                _ => {
+                    // The section itself is unknown (`[ambiant]`): the nearest one there.
+                    let tables = cur
+                        .iter()
+                        .filter(|(_, v)| v.is_table())
+                        .map(|(k, _)| k.as_str());
+                    return crate::cli::nearest(p, tables)
+                        .map(|n| {
+                            path.push(n);
+                            format!("; did you mean `[{}]`?", path.join("."))
+                        })
+                        .unwrap_or_default();
+                }
             }
         }
     }
@@ -764,6 +797,38 @@ mod tests {
         assert_eq!(c.sim.dt_s, 0.05);
     }
 
+    /// A bad `[tui.keys]` is refused when the config is built, for every command, naming
+    /// the file and line as every other key's error does (it used to pass `play` and stop
+    /// `tui` with "tui.keys: `a` is bound to both …" alone).
+    #[test]
+    fn a_bad_key_binding_names_its_file_and_line() {
+        for (text, line, want) in [
+            (
+                "[hvac]\nac = true\n[tui.keys]\npause = [\"a\"]\n",
+                4,
+                "bound to both",
+            ),
+            ("[tui.keys]\n\npaus = [\"z\"]\n", 3, "no such action"),
+            (
+                "[tui.keys]\npause = [\"ctrl-shift-foo\"]\n",
+                2,
+                "is not a key",
+            ),
+        ] {
+            let mut b = ConfigBuilder::new();
+            b.file_text("k.toml", text).unwrap();
+            let e = b.build().unwrap_err();
+            assert!(
+                e.starts_with(&format!("k.toml: line {line}: tui.keys")) && e.contains(want),
+                "{e}"
+            );
+        }
+        let mut b = ConfigBuilder::new();
+        b.file_text("k.toml", "[tui.keys]\npause = [\"z\"]\n")
+            .unwrap();
+        assert!(b.build().is_ok());
+    }
+
     #[test]
     fn errors_name_file_line_key_and_value() {
         let mut b = ConfigBuilder::new();
@@ -852,6 +917,29 @@ mod plain_errors {
         let e = b.build().unwrap_err();
         assert!(e.contains("expected a number, not the text \"abc\""), "{e}");
         assert!(e.contains("ambient.t_c"), "{e}");
+    }
+
+    /// `[control] mode = 2` used to say "expected string or map" (serde's enum forms).
+    #[test]
+    fn a_number_for_a_choice_lists_the_choices() {
+        let mut b = super::ConfigBuilder::new();
+        b.file_text("c.toml", "[control]\nmode = 2\n").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(
+            e.contains("c.toml: line 2")
+                && e.contains("expected one of manual | auto | ideal | off"),
+            "{e}"
+        );
+        assert!(!e.contains("map"), "{e}");
+    }
+
+    /// A mistyped section (`[ambiant]`) names the section meant.
+    #[test]
+    fn a_mistyped_section_names_the_section_meant() {
+        let mut b = super::ConfigBuilder::new();
+        b.file_text("c.toml", "[ambiant]\nt_c = 35\n").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(e.contains("did you mean `[ambient]`"), "{e}");
     }
 
     #[test]

@@ -332,7 +332,7 @@ impl Script {
                 && !(u.is_finite() && u >= 0.0)
             {
                 return Err(format!(
-                    "{file}: run {}: until_s = {} must be ≥ 0",
+                    "{file}: run {}: until_s = {} must be a finite number ≥ 0",
                     i + 1,
                     shown(u)
                 ));
@@ -385,7 +385,7 @@ impl Script {
             };
             if !(time.is_finite() && time >= 0.0) {
                 return Err(format!(
-                    "{file}: line {tline}: time_s = {} must be ≥ 0",
+                    "{file}: line {tline}: time_s = {} must be a finite number ≥ 0",
                     shown(time)
                 ));
             }
@@ -774,7 +774,10 @@ mod tests {
         let e = Script::parse("s.toml", "[[at]\n").unwrap_err();
         assert!(e.contains("line 1"), "{e}");
         let e = Script::parse("s.toml", "[[at]]\ntime_s = -1\nhvac.ac = true\n").unwrap_err();
-        assert!(e.contains("line 2: time_s = -1 must be ≥ 0"), "{e}");
+        assert!(
+            e.contains("line 2: time_s = -1 must be a finite number ≥ 0"),
+            "{e}"
+        );
         let e = Script::parse("s.toml", "[[at]]\nhvac.ac = true\ntime_s = \"x\"\n").unwrap_err();
         assert!(e.contains("line 3: `time_s` takes a number"), "{e}");
         // Past u32: refused, not wrapped to 0 people.

@@ -1030,31 +1030,64 @@ fn wrap_into(o: &mut String, text: &str, indent: &str) {
     }
 }
 
-/// The report with everything on one line per check (`--wide`: about 135 columns).
+/// The report with everything on one line per check (`--wide`), the columns as wide as
+/// their widest cell (a long label once pushed every heading off its column), the basis
+/// last since it is free text.
 pub fn table_wide(rows: &[Row]) -> String {
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        "{:<20} {:<34} {:>12} {:>16} {:>30}  result",
-        "case", "figure", "model", "band", "basis"
-    );
-    for r in rows {
-        let (model, result) = match &r.model {
-            Ok(x) => (
-                format!("{x:.4} {}", r.unit),
-                if r.pass { "pass" } else { "FAIL" }.to_string(),
-            ),
-            Err(why) => ("—".to_string(), format!("FAIL ({why})")),
-        };
-        let _ = writeln!(
-            o,
-            "{:<20} {:<34} {:>12} {:>16} {:>30}  {result}",
-            r.case,
-            r.label,
-            model,
-            format!("{} {}", band(r.lo, r.hi), r.unit).trim_end(),
-            r.basis.line()
-        );
+    let cells: Vec<[String; 6]> = rows
+        .iter()
+        .map(|r| {
+            let (model, result) = match &r.model {
+                Ok(x) => (
+                    format!("{x:.4} {}", r.unit),
+                    if r.pass { "pass" } else { "FAIL" }.to_string(),
+                ),
+                Err(why) => ("—".to_string(), format!("FAIL ({why})")),
+            };
+            [
+                r.case.to_string(),
+                r.label.to_string(),
+                model,
+                format!("{} {}", band(r.lo, r.hi), r.unit)
+                    .trim_end()
+                    .to_string(),
+                result,
+                r.basis.line(),
+            ]
+        })
+        .collect();
+    let head = ["case", "figure", "model", "band", "result", "basis"];
+    let width = |i: usize| {
+        cells
+            .iter()
+            .map(|c| c[i].chars().count())
+            .chain([head[i].len()])
+            .max()
+            .unwrap_or(0)
+    };
+    let w: [usize; 5] = std::array::from_fn(width);
+    let line = |c: [&str; 6]| {
+        format!(
+            "{:<w0$}  {:<w1$}  {:>w2$}  {:>w3$}  {:<w4$}  {}",
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4],
+            c[5],
+            w0 = w[0],
+            w1 = w[1],
+            w2 = w[2],
+            w3 = w[3],
+            w4 = w[4]
+        )
+        .trim_end()
+        .to_string()
+    };
+    let _ = writeln!(o, "{}", line(head));
+    for c in &cells {
+        let _ = writeln!(o, "{}", line(std::array::from_fn(|i| c[i].as_str())));
     }
     let mut noted: Vec<&str> = Vec::new();
     for r in rows.iter().filter(|r| !r.note.is_empty()) {
@@ -1071,6 +1104,54 @@ pub fn table_wide(rows: &[Row]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `--wide`: each heading starts where its column starts, whatever the cells' lengths.
+    #[test]
+    fn the_wide_table_s_headings_sit_over_their_columns() {
+        let row = |case, label, x, basis| Row {
+            case,
+            label,
+            model: Ok(x),
+            lo: 50.0,
+            hi: 70.0,
+            unit: "°C",
+            basis,
+            pass: x <= 70.0,
+            note: "",
+        };
+        let rows = [
+            row(
+                "parked_phoenix",
+                "cabin air after 1 h",
+                59.2,
+                Basis::Published("McLaren 2005"),
+            ),
+            row(
+                "parked_spread",
+                "cabin air after 1 h, highest of many points",
+                72.3,
+                Basis::Engineering("a long reasoning of many words"),
+            ),
+        ];
+        let t = table_wide(&rows);
+        let lines: Vec<Vec<char>> = t.lines().map(|l| l.chars().collect()).collect();
+        let head = &lines[0];
+        for name in ["figure", "model", "band", "result", "basis"] {
+            let h: Vec<char> = name.chars().collect();
+            let at = (0..head.len())
+                .find(|&i| head[i..].starts_with(&h))
+                .unwrap();
+            for l in &lines[1..3] {
+                // Left-aligned columns start at their heading; right-aligned ones end where
+                // their heading ends; either way the cell's first or last character is there.
+                let starts = l[at] != ' ' && (at == 0 || l[at - 1] == ' ');
+                let end = at + h.len() - 1;
+                let ends = l[end] != ' ' && l.get(end + 1).is_none_or(|c| *c == ' ');
+                assert!(starts || ends, "{name}:\n{t}");
+            }
+        }
+        assert!(lines[2].iter().collect::<String>().contains("FAIL"), "{t}");
+    }
 
     #[test]
     fn climates_expand_to_their_keys() {

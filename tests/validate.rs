@@ -120,16 +120,23 @@ fn validate_runs_one_case_and_refuses_an_unknown_one() {
         "{text}"
     );
     assert_eq!(out.status.code(), Some(0));
-    // --wide: the band's basis on the check's own line, before the verdict.
+    // --wide: the band's basis on the check's own line, after the verdict (free text last).
     let out = cabin(dir, &["validate", "--only", "ev_mild", "--wide"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(text.lines().count(), 3, "{text}");
     let row = text.lines().nth(1).unwrap();
     assert!(
-        row.contains("engineering: 22 °C, no sun") && row.ends_with("  pass"),
+        row.contains(" pass ")
+            && row.find(" pass ") < row.find("engineering: 22 °C, no sun")
+            && row.trim_end().ends_with("little else"),
         "{row}"
     );
     let out = cabin(dir, &["validate", "--only", "nothing_like_this"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no validation case"));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        e.contains("--only nothing_like_this: no validation case") && e.contains("ev_mild"),
+        "{e}"
+    );
+    assert!(!e.contains("Some("), "{e}");
 }

@@ -27,7 +27,13 @@ pub fn run(a: ValidateArgs) -> Result<ExitCode, Fail> {
         .filter(|c| only.as_deref().is_none_or(|o| c.id.contains(o)))
         .collect();
     if cases.is_empty() {
-        return Err(format!("no validation case matches {only:?}").into());
+        let ids: Vec<&str> = validate::cases().iter().map(|c| c.id).collect();
+        return Err(format!(
+            "--only {}: no validation case's id contains it (cases: {})",
+            only.as_deref().unwrap_or(""),
+            ids.join(", ")
+        )
+        .into());
     }
     let rows = validate::run(&cases, &cycles_dir(), threads(a.jobs));
     let report = if a.wide {

@@ -707,14 +707,19 @@ impl App {
             let n =
                 self.recorded.len() + self.past_runs.iter().map(|r| r.events.len()).sum::<usize>();
             let runs = self.past_runs.len() + 1;
+            let changes = if n == 1 {
+                "1 change".to_string()
+            } else {
+                format!("{n} changes")
+            };
             self.say(match (n, runs) {
                 (0, 1) => format!("recording to {}{note}", path.display()),
                 (_, 1) => format!(
-                    "recording to {}{note}, the {n} changes since the start first",
+                    "recording to {}{note}, the {changes} since the start first",
                     path.display()
                 ),
                 _ => format!(
-                    "recording to {}{note}, the session's {runs} runs ({n} changes) first",
+                    "recording to {}{note}, the session's {runs} runs ({changes}) first",
                     path.display()
                 ),
             });
