@@ -73,10 +73,13 @@ def play(cycle="lap", config=None, set=None, climate=None, rate=1.0, repeat=1,
     Returns (trace, summary): the trace's columns as ``cabin play --out`` writes them, one row
     per output instant, and the summary as ``--summary`` writes it.
     """
-    names, columns, summary = _native.play(
+    names, columns, summary, whole = _native.play(
         str(cycle), _paths(config), climate, _sets(set), os.fspath(cycles_dir),
         float(rate), _whole("repeat", repeat, 1))
-    return pl.DataFrame(dict(zip(names, columns))), json.loads(summary)
+    # The columns the CSV writes as whole numbers (the gear, the 0/1 flags) are integers.
+    trace = pl.DataFrame(dict(zip(names, columns))).with_columns(
+        [pl.col(c).cast(pl.Int64) for c in whole])
+    return trace, json.loads(summary)
 
 
 def sweep(cycle="lap", grid=None, config=None, set=None, climate=None, jobs=None,

@@ -16,7 +16,8 @@ fn err(e: String) -> PyErr {
 }
 
 /// Run a cycle as `cabin play` does: the trace's columns (names and values, one per output
-/// instant) and the summary as JSON.
+/// instant), the summary as JSON, and the names of the columns the CSV writes as whole
+/// numbers (gear, flags).
 #[pyfunction]
 #[pyo3(signature = (cycle, configs, climate, sets, cycles_dir, rate_hz, repeat))]
 #[allow(clippy::type_complexity)]
@@ -28,7 +29,7 @@ fn play(
     cycles_dir: String,
     rate_hz: f64,
     repeat: usize,
-) -> PyResult<(Vec<&'static str>, Vec<Vec<f64>>, String)> {
+) -> PyResult<(Vec<&'static str>, Vec<Vec<f64>>, String, Vec<&'static str>)> {
     let opts = RunOptions {
         cycle,
         configs: configs.into_iter().map(PathBuf::from).collect(),
@@ -53,7 +54,12 @@ fn play(
     }
     let summary = serde_json::to_string(&done.summary).map_err(|e| err(e.to_string()))?;
     let names = COLUMNS.iter().map(|(n, _)| *n).collect();
-    Ok((names, cols, summary))
+    let whole = COLUMNS
+        .iter()
+        .filter(|(_, d)| *d == 0)
+        .map(|(n, _)| *n)
+        .collect();
+    Ok((names, cols, summary, whole))
 }
 
 /// Run a grid as `cabin sweep` does (without `--out`): for each run, its number, cycle,

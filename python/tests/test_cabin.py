@@ -9,6 +9,7 @@ import os
 import subprocess
 from pathlib import Path
 
+import polars as pl
 import pytest
 
 import cabin
@@ -166,3 +167,11 @@ def test_a_bool_grid_column_is_bool():
     df = cabin.sweep(cycle="lap", grid={"hvac.ac": [True, False]})
     assert df["hvac.ac"].to_list() == [True, False]
     assert df["e_compressor_kj"][0] > 0.0 and df["e_compressor_kj"][1] == 0.0
+
+
+def test_whole_number_columns_are_integers():
+    # The gear and the 0/1 flags came back as floats.
+    trace, _ = cabin.play(cycle="lap")
+    for c in ("gear", "ac", "pmv_in_iso_range"):
+        assert trace[c].dtype == pl.Int64, c
+    assert trace["gear"].max() >= 3 and set(trace["ac"].unique().to_list()) <= {0, 1}

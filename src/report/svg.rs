@@ -440,6 +440,20 @@ fn chart(
             o,
             r#"<polyline fill="none" stroke="{color}" stroke-width="1.6"{dash} points="{d}"/>"#
         );
+        // A series of one point (a sweep's group with one run) is a line of no length,
+        // which draws nothing: it gets a dot.
+        let mut finite = s
+            .points
+            .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite());
+        if let (Some(&(x, y)), None) = (finite.next(), finite.next()) {
+            let _ = writeln!(
+                o,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{color}"/>"#,
+                sx(x),
+                sy(y)
+            );
+        }
         let ly = t + 14.0 + 18.0 * i as f64;
         let lx = w - r + 14.0;
         let _ = writeln!(
@@ -604,5 +618,70 @@ mod tests {
         );
         assert_eq!(svg.matches("<polyline").count(), 2);
         assert!(svg.contains("t &lt; x &amp; y") && svg.ends_with("</svg>\n"));
+        assert!(!svg.contains("<circle"), "two-point series need no dots");
+    }
+
+    /// A series of one point was a polyline of no length: nothing drawn. It gets a dot, at
+    /// the point, in its colour.
+    #[test]
+    fn a_series_of_one_point_is_drawn_as_a_dot() {
+        let one = [(f64::NAN, 0.0), (2.0, 5.0)];
+        let two = [(0.0, 0.0), (4.0, 10.0)];
+        let svg = line_chart(
+            "one",
+            "x",
+            "y",
+            &[
+                Series {
+                    name: "two".into(),
+                    points: &two,
+                    dashed: false,
+                    color: 0,
+                },
+                Series {
+                    name: "one".into(),
+                    points: &one,
+                    dashed: false,
+                    color: 1,
+                },
+            ],
+        );
+        let dots: Vec<&str> = svg.lines().filter(|l| l.starts_with("<circle")).collect();
+        assert_eq!(dots.len(), 1, "{svg}");
+        assert!(
+            dots[0].contains(&format!("fill=\"{}\"", PALETTE[1])),
+            "{}",
+            dots[0]
+        );
+        // At the middle of the plot: halfway along both axes of the two-point series.
+        let line = svg
+            .lines()
+            .find(|l| l.starts_with("<polyline") && l.contains(PALETTE[0]))
+            .unwrap();
+        let pts: Vec<(f64, f64)> = line
+            .split("points=\"")
+            .nth(1)
+            .unwrap()
+            .trim_end_matches("\"/>")
+            .split(' ')
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect();
+        let attr = |n: &str| -> f64 {
+            let i = dots[0].find(&format!(" {n}=\"")).unwrap() + n.len() + 3;
+            dots[0][i..].split('"').next().unwrap().parse().unwrap()
+        };
+        assert!(
+            (attr("cx") - (pts[0].0 + pts[1].0) / 2.0).abs() < 0.11,
+            "{}",
+            dots[0]
+        );
+        assert!(
+            (attr("cy") - (pts[0].1 + pts[1].1) / 2.0).abs() < 0.11,
+            "{}",
+            dots[0]
+        );
     }
 }
