@@ -1030,6 +1030,38 @@ fn wrap_into(o: &mut String, text: &str, indent: &str) {
     }
 }
 
+/// The checks as JSON (`--json`): one object per check, the band's basis split into its
+/// kind (`published` or `engineering`) and text; `model` null with `why` when there is no
+/// figure.
+pub fn rows_json(rows: &[Row]) -> serde_json::Value {
+    let checks: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| {
+            let (kind, text) = match r.basis {
+                Basis::Published(s) => ("published", s),
+                Basis::Engineering(s) => ("engineering", s),
+            };
+            serde_json::json!({
+                "case": r.case,
+                "figure": r.label,
+                "model": r.model.as_ref().ok(),
+                "why": r.model.as_ref().err(),
+                "lo": r.lo,
+                "hi": r.hi,
+                "unit": r.unit,
+                "basis": kind,
+                "source": text,
+                "pass": r.pass,
+                "note": r.note,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "passed": rows.iter().filter(|r| r.pass).count(),
+        "checks": checks,
+    })
+}
+
 /// The report with everything on one line per check (`--wide`), the columns as wide as
 /// their widest cell (a long label once pushed every heading off its column), the basis
 /// last since it is free text.

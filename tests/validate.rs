@@ -131,6 +131,35 @@ fn validate_runs_one_case_and_refuses_an_unknown_one() {
             && row.trim_end().ends_with("little else"),
         "{row}"
     );
+    // --json: the same check for a script to read.
+    let tmp = crate::common::tmp("validate-json");
+    let json = tmp.join("v.json");
+    let out = cabin(
+        dir,
+        &[
+            "validate",
+            "--only",
+            "ev_mild",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let c = &v["checks"][0];
+    assert_eq!(v["passed"], 1);
+    assert_eq!(c["case"], "ev_mild");
+    assert_eq!(c["basis"], "engineering");
+    assert_eq!(c["pass"], true);
+    let m = c["model"].as_f64().unwrap();
+    assert!(
+        m >= c["lo"].as_f64().unwrap() && m <= c["hi"].as_f64().unwrap(),
+        "{c}"
+    );
+    // The number the wide table prints.
+    assert!(text.contains(&format!("{m:.4}")), "{text}");
+    let _ = std::fs::remove_dir_all(&tmp);
     let out = cabin(dir, &["validate", "--only", "nothing_like_this"]);
     assert_eq!(out.status.code(), Some(2));
     let e = String::from_utf8_lossy(&out.stderr);

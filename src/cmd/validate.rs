@@ -17,6 +17,10 @@ pub struct ValidateArgs {
     /// the default fits 80, the published figure under each row).
     #[arg(long)]
     wide: bool,
+    /// Also write every check as JSON (case, figure, model, band, unit, basis, pass, note),
+    /// for a script or a CI job to read.
+    #[arg(long)]
+    json: Option<std::path::PathBuf>,
 }
 
 pub fn run(a: ValidateArgs) -> Result<ExitCode, Fail> {
@@ -35,7 +39,17 @@ pub fn run(a: ValidateArgs) -> Result<ExitCode, Fail> {
         )
         .into());
     }
+    if let Some(path) = &a.json {
+        crate::output::paths::check(&[], &[("--json", path.as_path())])?;
+    }
     let rows = validate::run(&cases, &cycles_dir(), threads(a.jobs));
+    if let Some(path) = &a.json {
+        let text =
+            serde_json::to_string_pretty(&validate::rows_json(&rows)).map_err(|e| e.to_string())?;
+        crate::output::paths::write_whole("--json", path, |w| {
+            std::io::Write::write_all(w, (text + "\n").as_bytes())
+        })?;
+    }
     let report = if a.wide {
         validate::table_wide(&rows)
     } else {
