@@ -610,6 +610,17 @@ impl Engine {
         self.given.is_some()
     }
 
+    /// [`peek`](Self::peek) where a run stopped before its end: the weather's boundary due
+    /// at this instant taken first, as the step that would start here takes it, so the
+    /// state shown is that step's start.
+    pub fn peek_at_stop(&mut self) {
+        let t = self.time_s();
+        if let Some(o) = &mut self.outside {
+            o.refresh(&mut self.model, t);
+        }
+        self.peek();
+    }
+
     /// Evaluate the fluxes at the current state without advancing (fills `signals()` before
     /// the first step and after the last).
     pub fn peek(&mut self) {

@@ -980,21 +980,23 @@ impl<'o> Run<'o> {
         if self.failure.is_none() && stopped {
             // What was due at this instant is in force, as for the step that would have
             // started here (a recording's change at the time it was left: live, the key
-            // press applied it before the quit).
+            // press applied it before the quit). Then the state reached is evaluated: the
+            // trace's last row and the summary's final signals (RH, comfort, distance) show
+            // it, with or without a trace.
             self.apply_due_events();
+            if self.failure.is_none() {
+                self.engine.peek_at_stop();
+            }
         }
         let wants_rows = self.csv.is_some() || self.observe.is_some();
         if self.failure.is_none() && wants_rows {
             // The final instant, so the trace ends where the run ended: at the cycle's end
             // (between two whole rows too), where a signal, the workbench or a recording's
             // `until_s` left it. A row shows the signals of the step that starts at its
-            // instant, which a stopped run never takes: the state reached is evaluated here
+            // instant, which a stopped run never takes: the state reached is evaluated above
             // (as the engine does at a cycle's end, and after each step under given
             // kinematics), or the trace ended a row short of the summary. A replay stopped by
             // `until_s` ends the same way, so it stays the recording's trace byte for byte.
-            if stopped {
-                self.engine.peek();
-            }
             let s = self.engine.signals();
             if self.rows.take_end(s.time_s) {
                 if let Some(f) = self.observe.as_mut() {

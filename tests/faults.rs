@@ -400,3 +400,58 @@ fn a_paced_run_keeps_its_pace_to_the_end() {
         114
     );
 }
+
+/// A run stopped before its end (here by a recording's `until_s`, a change due at that
+/// instant applied first) gives the same summary with a trace as without: its final signals (RH, comfort,
+/// distance) are of the state it stopped in either way (they were the last step's start
+/// without a trace), and the trace's last row is that state.
+#[test]
+fn a_stopped_run_s_summary_does_not_depend_on_its_trace() {
+    let d = tmp("stopped-summary");
+    fs::write(
+        d.join("rec.toml"),
+        "[session]\nset = [\"sim.dt_s=0.1\"]\n\n[[run]]\ncycle = \"udds\"\nbegan = \"start\"\nuntil_s = 30.5\n\n\
+         [[run.at]]\ntime_s = 30.5\nhvac.fan_kg_s = 0.1\n",
+    )
+    .unwrap();
+    let bare = cabin(
+        &d,
+        &["play", "--script", "rec.toml", "--summary", "a.json", "-q"],
+    );
+    assert!(bare.status.success(), "{}", stderr(&bare));
+    let traced = cabin(
+        &d,
+        &[
+            "play",
+            "--script",
+            "rec.toml",
+            "--out",
+            "t.csv",
+            "--summary",
+            "b.json",
+            "-q",
+        ],
+    );
+    assert!(traced.status.success(), "{}", stderr(&traced));
+    let read = |f: &str| -> serde_json::Value {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(d.join(f)).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("wall_s");
+        v
+    };
+    let (a, b) = (read("a.json"), read("b.json"));
+    assert_eq!(a, b);
+    assert_eq!(a["duration_s"], 30.5);
+    let csv = fs::read_to_string(d.join("t.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
+    let col = |name: &str| -> f64 {
+        last[head.iter().position(|h| *h == name).unwrap()]
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(col("time_s"), 30.5);
+    assert!((col("rh_cabin") - a["rh_cabin_final"].as_f64().unwrap()).abs() < 1e-5);
+    assert!((col("distance_m") - a["distance_m"].as_f64().unwrap()).abs() < 0.006);
+    let _ = fs::remove_dir_all(&d);
+}
