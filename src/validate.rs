@@ -1041,13 +1041,21 @@ pub fn rows_json(rows: &[Row]) -> serde_json::Value {
                 Basis::Published(s) => ("published", s),
                 Basis::Engineering(s) => ("engineering", s),
             };
+            // JSON has no infinity: an open side of a band is null ("unbounded"); a figure
+            // that is not a number has none, and says why.
+            let bound = |x: f64| x.is_finite().then_some(x);
+            let (model, why) = match &r.model {
+                Ok(x) if x.is_finite() => (Some(*x), None),
+                Ok(_) => (None, Some("the figure is not a finite number".to_string())),
+                Err(e) => (None, Some(e.clone())),
+            };
             serde_json::json!({
                 "case": r.case,
                 "figure": r.label,
-                "model": r.model.as_ref().ok(),
-                "why": r.model.as_ref().err(),
-                "lo": r.lo,
-                "hi": r.hi,
+                "model": model,
+                "why": why,
+                "lo": bound(r.lo),
+                "hi": bound(r.hi),
                 "unit": r.unit,
                 "basis": kind,
                 "source": text,

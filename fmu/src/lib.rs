@@ -177,7 +177,9 @@ impl Instance {
             return vec![(h_s, g)];
         }
         let t_stop_s = g.speed_mps / -a;
-        if t_stop_s >= h_s {
+        // A stop within a nanosecond of the step's end is the step's end (0.3 m/s at
+        // −0.1 m/s² stops at 2.9999999999999996 s of a 3 s step: no standing sliver).
+        if t_stop_s >= h_s - 1e-9 {
             return vec![(h_s, g)];
         }
         let standing = Given {
@@ -245,6 +247,11 @@ impl Instance {
             && !(lo..=hi).contains(&v)
         {
             let unit = if unit == "1" { "" } else { unit };
+            if matches!(i, Input::Dni | Input::Dhi) {
+                return Err(format!(
+                    "input {name} = {v}: at most {hi} {unit} (any negative value: not given)"
+                ));
+            }
             return Err(format!("input {name} = {v}: allowed {lo} to {hi} {unit}")
                 .trim_end()
                 .to_string());

@@ -608,8 +608,13 @@ pub fn model_description() -> String {
         let vr = i.vr();
         match ty {
             Ty::Float64 => {
+                // The irradiances take any negative value as "not given" (a weather
+                // record's −999): no lower bound an importer would hold them to.
                 let range = range
-                    .map(|(lo, hi)| format!(r#" min="{}" max="{}""#, num(lo), num(hi)))
+                    .map(|(lo, hi)| match i {
+                        Input::Dni | Input::Dhi => format!(r#" max="{}""#, num(hi)),
+                        _ => format!(r#" min="{}" max="{}""#, num(lo), num(hi)),
+                    })
                     .unwrap_or_default();
                 let _ = writeln!(
                     w,

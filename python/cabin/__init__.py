@@ -11,11 +11,17 @@ DataFrames are polars (Arrow memory), built from the engine's numbers in memory.
 """
 
 import json
+import numbers
 import os
 
 import polars as pl
 
 from . import _native
+
+try:  # numpy's bool is not a bool, nor Integral; refused as a count like bool.
+    from numpy import bool_ as np_bool
+except ImportError:  # numpy is optional
+    np_bool = bool
 
 __all__ = ["play", "sweep", "keys", "cycles"]
 
@@ -45,8 +51,9 @@ def _whole(name, v, least, of="", one=""):
     """A count the command line takes as a whole number: refused, as there, when it is not
     one (2.9 laps used to run 2). `of`, `one`: what it counts, for the message ("of worker
     threads", "worker thread")."""
-    whole = isinstance(v, int) or (isinstance(v, float) and v.is_integer())
-    if isinstance(v, bool) or not whole:
+    # numbers.Integral: numpy's integers too (np.int64 is not an int).
+    whole = isinstance(v, numbers.Integral) or (isinstance(v, float) and v.is_integer())
+    if isinstance(v, (bool, np_bool)) or not whole:
         raise ValueError(f"{name}={v!r}: give a whole number{of}")
     if v < least:
         raise ValueError(f"{name}={v!r}: give at least {least}{one}")

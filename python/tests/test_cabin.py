@@ -175,3 +175,11 @@ def test_whole_number_columns_are_integers():
     for c in ("gear", "ac", "pmv_in_iso_range"):
         assert trace[c].dtype == pl.Int64, c
     assert trace["gear"].max() >= 3 and set(trace["ac"].unique().to_list()) <= {0, 1}
+
+
+def test_numpy_counts_are_whole_numbers():
+    np = pytest.importorskip("numpy")
+    _, s = cabin.play(cycle="lap", repeat=np.int64(2))
+    _, one = cabin.play(cycle="lap")
+    assert abs(s["duration_s"] - 2 * one["duration_s"]) < 1e-9
+    assert cabin.sweep(cycle="lap", grid={"ambient.t_c": [30]}, jobs=np.int32(1)).height == 1

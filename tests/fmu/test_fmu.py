@@ -286,7 +286,7 @@ def test_irradiance_out_of_range_is_an_error(unzipped, md):
     i.start()
     with pytest.raises(FMICallException):
         i.set("dni_w_m2", 5000.0)
-    assert any("dni_w_m2 = 5000" in m and "allowed -1 to 1500 W/m2" in m for m in i.log), i.log
+    assert any("dni_w_m2 = 5000" in m and "at most 1500 W/m2" in m for m in i.log), i.log
     i.fmu.freeInstance()
 
 
@@ -329,7 +329,11 @@ def test_one_refused_value_leaves_the_others_of_its_call_set(unzipped, md):
 
 
 def test_a_missing_value_marker_is_no_irradiance_given(unzipped, md):
-    # A weather record's −999 means "not given", as −1 does: the configured sun runs.
+    # A weather record's −999 means "not given", as −1 does: the configured sun runs. The
+    # XML gives no lower bound an importer would refuse it by.
+    for v in md.modelVariables:
+        if v.name in ("dni_w_m2", "dhi_w_m2"):
+            assert v.min is None and float(v.max) > 0.0, v.name
     runs = {}
     for dni in (-1.0, -999.0):
         i = Instance(unzipped, md, "marker")
@@ -341,3 +345,4 @@ def test_a_missing_value_marker_is_no_irradiance_given(unzipped, md):
         assert not i.log, i.log
         i.fmu.freeInstance()
     assert runs[-999.0] == runs[-1.0] and runs[-1.0][1] > 100.0
+
