@@ -164,6 +164,26 @@ fn err(line: Option<usize>, msg: impl Into<String>) -> CycleError {
     }
 }
 
+/// An error at track point `k` (from 0) of `p`: its line and its number, which a file
+/// written on one line (many exporters do) needs, every point there being on line 1.
+fn point_err(p: &[TrackPoint], k: usize, msg: impl Into<String>) -> CycleError {
+    err(
+        Some(p[k].line),
+        format!("{} (track point {})", msg.into(), k + 1),
+    )
+}
+
+/// A parse error inside the `n`th track point (from 1) gets its number.
+fn in_point(mut e: CycleError, n: usize) -> CycleError {
+    if ["<trkpt>", "<ele>", "<time>"]
+        .iter()
+        .any(|t| e.msg.starts_with(t))
+    {
+        e.msg = format!("{} (track point {n})", e.msg);
+    }
+    e
+}
+
 /// The longest name kept for a track, characters (the rest is cut).
 const MAX_NAME_CHARS: usize = 200;
 
@@ -199,9 +219,16 @@ pub fn parse(text: &str) -> Result<Track, CycleError> {
                 attrs,
                 empty,
                 pos,
-            } => g.start(&mut r, name, attrs, empty, pos)?,
+            } => {
+                let n = g.points.len() + 1;
+                g.start(&mut r, name, attrs, empty, pos)
+                    .map_err(|e| in_point(e, n))?
+            }
             Event::Text(t) => g.text(&t),
-            Event::End { .. } => g.end()?,
+            Event::End { .. } => {
+                let n = g.points.len() + 1;
+                g.end().map_err(|e| in_point(e, n))?
+            }
         }
     }
     let points = g.points;
@@ -553,8 +580,9 @@ fn unroll(t: &Track) -> Result<Plane, CycleError> {
         let de = nn * lat_m.cos() * dlon.to_radians();
         let dn = m * (b.lat_deg - a.lat_deg).to_radians();
         if t.segment_starts.contains(&k) && de.hypot(dn) > MAX_JOIN_M {
-            return Err(err(
-                Some(b.line),
+            return Err(point_err(
+                p,
+                k,
                 format!(
                     "this track segment starts {:.0} m from where the one before ends (at most {MAX_JOIN_M} m are joined by a straight road): keep one continuous route in the file",
                     de.hypot(dn)
@@ -613,9 +641,14 @@ fn times_s(p: &[TrackPoint], s: &[f64]) -> Result<Option<Vec<f64>>, CycleError> 
     // Times on some points and not others (a log with a dropped <time>) would silently
     // become a planned route with a generated speed: the point is named instead.
     let timed = p.iter().filter(|q| q.time_s.is_some()).count();
-    if let Some(q) = p.iter().find(|q| q.time_s.is_none()).filter(|_| timed > 0) {
-        return Err(err(
-            Some(q.line),
+    if let Some(k) = p
+        .iter()
+        .position(|q| q.time_s.is_none())
+        .filter(|_| timed > 0)
+    {
+        return Err(point_err(
+            p,
+            k,
             format!(
                 "this point has no <time>, though {timed} of the {n} points have one: give every point its time (a log), or none (a planned route, driven with a generated speed profile)"
             ),
@@ -627,8 +660,9 @@ fn times_s(p: &[TrackPoint], s: &[f64]) -> Result<Option<Vec<f64>>, CycleError> 
         for k in 0..n {
             let tk = p[k].time_s.unwrap_or(0.0) - t0;
             if k > 0 && tk < ts[k - 1] {
-                return Err(err(
-                    Some(p[k].line),
+                return Err(point_err(
+                    p,
+                    k,
                     format!(
                         "<time> goes back {:.3} s from the point before",
                         ts[k - 1] - tk
@@ -636,8 +670,9 @@ fn times_s(p: &[TrackPoint], s: &[f64]) -> Result<Option<Vec<f64>>, CycleError> 
                 ));
             }
             if tk > MAX_TIMED_S {
-                return Err(err(
-                    Some(p[k].line),
+                return Err(point_err(
+                    p,
+                    k,
                     format!(
                         "<time> is {:.1} days after the first point's (line {}): a timed route may last at most {MAX_TIMED_S} s ({:.1} days)",
                         tk / 86_400.0,
@@ -649,8 +684,9 @@ fn times_s(p: &[TrackPoint], s: &[f64]) -> Result<Option<Vec<f64>>, CycleError> 
             if k > 0 {
                 let (ds, dt) = (s[k] - s[k - 1], tk - ts[k - 1]);
                 if ds > MAX_SPEED_MPS * (dt + TIME_RESOLUTION_S) {
-                    return Err(err(
-                        Some(p[k].line),
+                    return Err(point_err(
+                        p,
+                        k,
                         format!(
                             "this point is {} m from the one before, {} s later: faster than the {MAX_SPEED_MPS} m/s ({} km/h) a cycle may drive (a GPS glitch? remove the point)",
                             shown(ds.round()),

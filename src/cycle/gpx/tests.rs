@@ -364,6 +364,48 @@ fn bad_gpx_files_name_the_line() {
     assert!(e.contains("gpx_korita-zbevnica.gpx: line "), "{e}");
 }
 
+/// A GPX written on one line (as many exporters write it): every point is on line 1, so
+/// each point's error also names its number.
+#[test]
+fn errors_in_a_one_line_file_name_the_track_point() {
+    let pt = |lat: &str, t: &str| {
+        format!(
+            "<trkpt lat=\"{lat}\" lon=\"13\"><ele>1</ele><time>2020-01-01T00:00:{t}Z</time></trkpt>"
+        )
+    };
+    let one_line = |pts: &str| {
+        format!(
+            "<?xml version=\"1.0\"?><gpx version=\"1.1\"><trk><trkseg>{pts}</trkseg></trk></gpx>"
+        )
+    };
+    let (a, b) = (pt("45.0", "00"), pt("45.001", "10"));
+    for (third, want) in [
+        (pt("145.002", "20"), "lat = 145.002 is out of range"),
+        (pt("45.002", "05"), "<time> goes back"),
+        (
+            "<trkpt lat=\"45.002\" lon=\"13\"><ele>x</ele></trkpt>".to_string(),
+            "<ele> `x` is not a number",
+        ),
+        (pt("46.0", "11"), "faster than"),
+    ] {
+        let e = fail(&one_line(&format!("{a}{b}{third}")));
+        assert_eq!(e.line, Some(1), "{e}");
+        assert!(
+            e.msg.contains(want) && e.msg.ends_with("(track point 3)"),
+            "{e}"
+        );
+    }
+    // A point without a time among timed ones: the second.
+    let e = fail(&one_line(&format!(
+        "{a}<trkpt lat=\"45.001\" lon=\"13\"/>{}",
+        pt("45.002", "20")
+    )));
+    assert!(
+        e.msg.contains("has no <time>") && e.msg.ends_with("(track point 2)"),
+        "{e}"
+    );
+}
+
 /// Without times on some points the route is driven with the generated profile; missing
 /// elevations are interpolated along it.
 #[test]
