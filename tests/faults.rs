@@ -341,6 +341,10 @@ fn compare_keeps_the_part_that_ran_on_a_signal() {
         serde_json::from_str(&fs::read_to_string(d.join("cmp/summary.json")).unwrap()).unwrap();
     assert_eq!(s["interrupted"], true);
     let dur = s["variants"][0]["summary"]["duration_s"].as_f64().unwrap();
+    // Each variant's summary marked as play marks a stopped run's (it had no mark).
+    for v in s["variants"].as_array().unwrap() {
+        assert_eq!(v["summary"]["interrupted"], true, "{}", v["name"]);
+    }
     assert!(dur > 0.0 && dur < 40.0 * 1369.0, "{dur}");
     for v in ["A", "B"] {
         whole_rows(&fs::read_to_string(d.join(format!("cmp/{v}.csv"))).unwrap());

@@ -120,6 +120,8 @@ pub struct VariantResult {
     pub context: Context,
     /// Barometric pressure of the run, Pa (for the psychrometric chart's lines).
     pub summary_p_pa: f64,
+    /// Whether this variant's run was stopped before its end (a signal).
+    pub interrupted: bool,
 }
 
 /// One row of the difference table.

@@ -21,7 +21,7 @@ pub fn run_until(opts: &CompareOptions, stop: &AtomicBool) -> Result<CompareResu
     let (cycle, probe_times) = (&cycle, &probe_times);
     // The variants' runs poll `stop`; before them a signal ends at once (crate::stop).
     let watch = crate::stop::watch();
-    let results: Vec<Result<(VariantResult, bool), String>> = std::thread::scope(|scope| {
+    let results: Vec<Result<VariantResult, String>> = std::thread::scope(|scope| {
         let handles: Vec<_> = opts
             .variants
             .iter()
@@ -42,9 +42,8 @@ pub fn run_until(opts: &CompareOptions, stop: &AtomicBool) -> Result<CompareResu
             .collect()
     });
     drop(watch);
-    let results: Vec<(VariantResult, bool)> = results.into_iter().collect::<Result<_, _>>()?;
-    let interrupted = results.iter().any(|r| r.1);
-    let results: Vec<VariantResult> = results.into_iter().map(|r| r.0).collect();
+    let results: Vec<VariantResult> = results.into_iter().collect::<Result<_, _>>()?;
+    let interrupted = results.iter().any(|r| r.interrupted);
     let rows = table_rows(&results);
     let res = CompareResult {
         results,
@@ -207,8 +206,8 @@ fn check_outputs(
     crate::output::paths::check(&inputs, &outputs)
 }
 
-/// One variant's Run on its built config, its trace taken as the rows stream by; whether a
-/// signal stopped it.
+/// One variant's Run on its built config, its trace taken as the rows stream by, and
+/// whether a signal stopped it.
 fn run_variant(
     opts: &CompareOptions,
     v: &Variant,
@@ -217,7 +216,7 @@ fn run_variant(
     rerun: Option<&str>,
     probe_times: &[f64],
     stop: &AtomicBool,
-) -> Result<(VariantResult, bool), String> {
+) -> Result<VariantResult, String> {
     let p_pa = cfg.model.ambient.p_pa;
     let context = Context {
         t_amb_c: cfg.model.ambient.t_c,
@@ -240,16 +239,14 @@ fn run_variant(
     });
     let r = r.map_err(|e| format!("variant {}: {e}", v.name))?;
     trace.finish();
-    Ok((
-        VariantResult {
-            variant: v.clone(),
-            summary: r.summary,
-            trace,
-            context,
-            summary_p_pa: p_pa,
-        },
-        r.interrupted,
-    ))
+    Ok(VariantResult {
+        variant: v.clone(),
+        summary: r.summary,
+        trace,
+        context,
+        summary_p_pa: p_pa,
+        interrupted: r.interrupted,
+    })
 }
 
 /// A variant's `--set`s: the common ones, then its own.
@@ -284,9 +281,14 @@ pub(super) fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Res
     // summary.json: the variants' summaries and the table.
     let mut json = serde_json::json!({
         "cycle": cycle,
-        "variants": res.results.iter().map(|r| serde_json::json!({
-            "name": r.variant.name, "sets": r.variant.sets, "summary": r.summary,
-        })).collect::<Vec<_>>(),
+        "variants": res.results.iter().map(|r| {
+            // Each summary marked as `play --summary` marks a stopped run's.
+            let mut summary = serde_json::json!(r.summary);
+            if r.interrupted {
+                summary["interrupted"] = serde_json::Value::Bool(true);
+            }
+            serde_json::json!({ "name": r.variant.name, "sets": r.variant.sets, "summary": summary })
+        }).collect::<Vec<_>>(),
         "table": res.rows.iter().map(|row| serde_json::json!({
             "metric": row.metric,
             "values": row.values.iter().map(|v| if v.is_finite() { serde_json::json!(v) } else { serde_json::Value::Null }).collect::<Vec<_>>(),
