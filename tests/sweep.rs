@@ -109,6 +109,46 @@ fn rows_equal_the_play_a_user_types() {
     }
 }
 
+/// The columns are every field any run's summary has, whichever powertrain runs first: with
+/// an EV first the ICE rows lost their traction fuel (three fields added to the summary
+/// after the list of optional ones), and two shards of one grid had different headers.
+#[test]
+fn the_columns_hold_every_summary_field_whichever_run_comes_first() {
+    let mut heads = Vec::new();
+    for grid in ["vehicle.powertrain=ev,ice", "vehicle.powertrain=ice,ev"] {
+        let o = SweepOptions {
+            cycles: vec!["lap".into()],
+            grid: vec![sweep::parse_grid(grid).unwrap()],
+            jobs: 1,
+            cycles_dir: PathBuf::from("cycles"),
+            ..Default::default()
+        };
+        let r = sweep::run(&o).unwrap();
+        let csv = sweep::csv(&o, &r);
+        let head: Vec<String> = csv
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect();
+        for s in &r.summaries {
+            let v = serde_json::to_value(s).unwrap();
+            for k in v.as_object().unwrap().keys() {
+                assert!(
+                    k == "cycle" || head.contains(k),
+                    "{grid}: `{k}` of the {} run is not a column",
+                    s.powertrain
+                );
+            }
+        }
+        let mut sorted = head.clone();
+        sorted.retain(|h| h != "vehicle.powertrain");
+        heads.push(sorted);
+    }
+    assert_eq!(heads[0], heads[1]);
+}
+
 #[test]
 fn bad_input_is_named() {
     let mut o = opts();
