@@ -536,3 +536,44 @@ fn the_reports_tables_scroll_in_the_page_instead_of_widening_it() {
     assert_eq!(html.matches("</table></div>").count(), 2);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// "The HVAC draws" is energy drawn: a heat pump against a PTC heater draws the heater's
+/// electricity, not the heat it delivers (it read −6.8 %, the heat's change, where the
+/// battery's HVAC energy fell by half); the table has both heater rows.
+#[test]
+fn the_hvac_draws_its_electricity_not_the_heat_it_delivers() {
+    let dir = crate::common::tmp("draws_electricity");
+    let o = CompareOptions {
+        cycle: "us06".into(),
+        sets: vec![
+            "ambient.t_c=-10".into(),
+            "vehicle.powertrain=ev".into(),
+            "control.mode=auto".into(),
+        ],
+        variants: vec![
+            Variant::parse("A", "ev.heater=ptc").unwrap(),
+            Variant::parse("B", "ev.heater=heat_pump").unwrap(),
+        ],
+        out: Some(dir.clone()),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    let res = compare::run(&o).unwrap();
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let drawn = |s: &cabin::engine::Summary| s.e_compressor_kj + s.e_heater_elec_kj + s.e_blower_kj;
+    let (a, b) = (&res.results[0].summary, &res.results[1].summary);
+    // The premise: the heat pump delivers about the same heat for much less electricity.
+    assert!(
+        b.e_heater_elec_kj < 0.8 * a.e_heater_elec_kj,
+        "{} {}",
+        a.e_heater_elec_kj,
+        b.e_heater_elec_kj
+    );
+    let want = format!("the HVAC draws {:.0} against {:.0} kJ", drawn(b), drawn(a));
+    assert!(report.contains(&want), "{want}");
+    let heat = row(&res, "heater heat, kJ");
+    let elec = row(&res, "heater electricity, kJ");
+    assert_eq!((heat[0], heat[1]), (a.e_heater_kj, b.e_heater_kj));
+    assert_eq!((elec[0], elec[1]), (a.e_heater_elec_kj, b.e_heater_elec_kj));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -34,6 +34,11 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
     row("time to comfort (operative), s".into(), &|r| {
         r.summary.time_to_comfort_s.unwrap_or(f64::NAN)
     });
+    // The air's own pull-down, which hot cases reach long before the operative comfort
+    // (the walls' radiation): the only pull-down time most of them have.
+    row("time to comfort (air), s".into(), &|r| {
+        r.summary.time_to_air_comfort_s.unwrap_or(f64::NAN)
+    });
     for (i, l) in Load::NINE.iter().enumerate() {
         let n = l.info().label;
         row(format!("{n} mean, W"), &|r| r.trace.stats.load_mean(i));
@@ -51,7 +56,10 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
     row("vent T mean, °C".into(), &|r| r.trace.ran.t_vent_c());
     row("evaporator, kJ".into(), &|r| r.summary.e_evap_kj);
     row("compressor, kJ".into(), &|r| r.summary.e_compressor_kj);
-    row("heater, kJ".into(), &|r| r.summary.e_heater_kj);
+    row("heater heat, kJ".into(), &|r| r.summary.e_heater_kj);
+    row("heater electricity, kJ".into(), &|r| {
+        r.summary.e_heater_elec_kj
+    });
     row("blower, kJ".into(), &|r| r.summary.e_blower_kj);
     row("condensate, g".into(), &|r| r.summary.condensate_g);
     row("HVAC fuel, L".into(), &|r| {

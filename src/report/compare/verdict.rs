@@ -8,9 +8,11 @@
 
 use super::*;
 
-/// The HVAC's energy over a run, kJ: compressor, heater and blower.
+/// What the HVAC draws over a run, kJ: the compressor's shaft work, the heater's
+/// electricity (a PTC's heat, a heat pump's heat over its COP; none for an engine's heater
+/// core, whose heat is the engine's waste) and the blower's.
 fn hvac_kj(s: &Summary) -> f64 {
-    s.e_compressor_kj + s.e_heater_kj + s.e_blower_kj
+    s.e_compressor_kj + s.e_heater_elec_kj + s.e_blower_kj
 }
 
 /// A signed number with its unit, "+2 W" or "−3 W" (no "−0").
@@ -122,14 +124,14 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     );
     let energy = format!(
         "the HVAC draws {:.0} against {:.0} kJ ({}; compressor {:.0} against {:.0}, heater \
-         {:.0} against {:.0}, blower {:.0} against {:.0} kJ)",
+         electricity {:.0} against {:.0}, blower {:.0} against {:.0} kJ)",
         eb,
         ea,
         rel_pct(ea, eb).map_or("—".into(), |x| signed(x, 1, "%")),
         sb.e_compressor_kj,
         sa.e_compressor_kj,
-        sb.e_heater_kj,
-        sa.e_heater_kj,
+        sb.e_heater_elec_kj,
+        sa.e_heater_elec_kj,
         sb.e_blower_kj,
         sa.e_blower_kj
     );
