@@ -78,6 +78,15 @@ pub struct Report {
     pub ac_penalty_pct: f64,
     pub t_cabin_end_soak_c: f64,
     pub t_cabin_final_on_c: f64,
+    /// What was run: the cell's climate preset and the air, sun and set-point it ran at
+    /// (after the user's files and settings), the soak, and those files and settings.
+    pub climate: String,
+    pub t_amb_c: f64,
+    pub rh_amb: f64,
+    pub sun: String,
+    pub setpoint_c: f64,
+    pub soak_s: f64,
+    pub overrides: Vec<String>,
 }
 
 /// The base config with the procedure's climate, then the user's files and settings.
@@ -98,6 +107,27 @@ fn config(p: &Procedure, files: &[std::path::PathBuf], sets: &[String]) -> Resul
     b.set("control.setpoint_c=22")?;
     for f in files {
         b.file(f)?;
+        // A file's control mode or AC switch would be overridden without a word, as a
+        // `--set`'s would (below): refused the same way.
+        let text = std::fs::read_to_string(f).unwrap_or_default();
+        let table: toml::Table = text.parse().unwrap_or_default();
+        let given = |section: &str, key: &str| {
+            table
+                .get(section)
+                .and_then(|t| t.as_table())
+                .is_some_and(|t| t.contains_key(key))
+        };
+        for (section, key) in [("control", "mode"), ("hvac", "ac")] {
+            if given(section, key) {
+                return Err(format!(
+                    "{}: [{section}] {key}: procedure {} sets {section}.{key} itself (the \
+                     climate control off through the soak, then auto; the compressor on in \
+                     one run and off in the other): leave it out of the file",
+                    f.display(),
+                    p.name
+                ));
+            }
+        }
     }
     for s in sets {
         // What the procedure itself switches would be overridden without a word: refused.
@@ -204,6 +234,17 @@ pub fn run_procedure_in(
         ac_penalty_pct: 0.0,
         t_cabin_end_soak_c: t_soak,
         t_cabin_final_on_c: on.t_cabin_final_c,
+        climate: p.climate.into(),
+        t_amb_c: cfg.model.ambient.t_c,
+        rh_amb: cfg.model.ambient.rh,
+        sun: sun_text(&cfg),
+        setpoint_c: cfg.model.control.setpoint_c,
+        soak_s: p.soak_s,
+        overrides: files
+            .iter()
+            .map(|f| format!("--config {}", f.display()))
+            .chain(sets.iter().map(|s| format!("--set {s}")))
+            .collect(),
     };
     let fuel = |s: &Summary| s.fuel_traction_l.unwrap_or(0.0) + s.fuel_hvac_l.unwrap_or(0.0);
     let energy = |s: &Summary| s.ev_drive_kwh.unwrap_or(0.0) + s.ev_hvac_kwh.unwrap_or(0.0);
@@ -223,16 +264,41 @@ pub fn run_procedure_in(
     Ok(r)
 }
 
+/// The sun a run had, in words.
+fn sun_text(cfg: &Config) -> String {
+    let sun = &cfg.model.sun;
+    if !sun.enabled {
+        "no sun".into()
+    } else if sun.model == crate::physics::sun::SunModel::Fixed {
+        format!("sun {:.0} W/m² from overhead", sun.fixed_w_m2)
+    } else {
+        format!("clear-sky sun at {:.1} h", sun.clock_time_h)
+    }
+}
+
 /// The report as a table.
 pub fn table(r: &Report) -> String {
     let mut s = format!(
-        "procedure {} ({}), {}, {:.2} km\ncabin after the soak {:.1} °C, at the end (AC on) {:.1} °C\n",
+        "procedure {} ({}), {}, {:.2} km\n\
+         run at {:.1} °C, {:.0} % RH, {} (climate {})\n\
+         {:.0} s soak with the climate control off, then auto at {:.1} °C, AC on and off\n",
         r.procedure,
         r.cycle,
         r.powertrain,
         r.distance_km,
-        r.t_cabin_end_soak_c,
-        r.t_cabin_final_on_c
+        r.t_amb_c,
+        100.0 * r.rh_amb,
+        r.sun,
+        r.climate,
+        r.soak_s,
+        r.setpoint_c
+    );
+    if !r.overrides.is_empty() {
+        s += &format!("your settings: {}\n", r.overrides.join(" "));
+    }
+    s += &format!(
+        "cabin after the soak {:.1} °C, at the end (AC on) {:.1} °C\n",
+        r.t_cabin_end_soak_c, r.t_cabin_final_on_c
     );
     if let (Some(off), Some(on), Some(l100)) = (r.fuel_off_l, r.fuel_on_l, r.ac_fuel_l_per_100km) {
         s += &format!(

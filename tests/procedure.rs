@@ -76,3 +76,39 @@ fn a_set_of_what_the_procedure_switches_is_refused() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The report says what was run: the cell's air and sun, the soak, the set-point, and the
+/// user's own settings (a 24 °C set-point read like the standard test); a config file that
+/// sets what the procedure switches itself is refused, as a `--set` of it is.
+#[test]
+fn the_report_says_what_was_run() {
+    let d = crate::common::tmp("proc-what");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let o = crate::common::cabin(
+        root,
+        &["procedure", "sc03", "--set", "control.setpoint_c=24"],
+    );
+    assert!(o.status.success(), "{}", crate::common::stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for want in [
+        "run at 35.0 °C, 40 % RH, sun 850 W/m² from overhead (climate sc03)",
+        "600 s soak with the climate control off, then auto at 24.0 °C",
+        "your settings: --set control.setpoint_c=24",
+    ] {
+        assert!(text.contains(want), "`{want}` not in\n{text}");
+    }
+    assert!(text.lines().all(|l| l.chars().count() <= 80), "{text}");
+    let f = d.join("manual.toml");
+    std::fs::write(&f, "[control]\nmode = \"manual\"\n").unwrap();
+    let o = crate::common::cabin(
+        root,
+        &["procedure", "sc03", "--config", f.to_str().unwrap()],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        crate::common::stderr(&o).contains("manual.toml: [control] mode: procedure sc03 sets"),
+        "{}",
+        crate::common::stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
