@@ -425,9 +425,18 @@ pub fn load(spec: &str, cycles_dir: &Path) -> Result<Cycle, String> {
     if !spec.contains('+') {
         return load_one(spec, cycles_dir);
     }
-    let parts = spec
-        .split('+')
-        .map(|s| load_one(s.trim(), cycles_dir))
+    let phases: Vec<&str> = spec.split('+').map(str::trim).collect();
+    if let Some(k) = phases.iter().position(|p| p.is_empty()) {
+        // `udds+` or `udds++hwfet` used to say "unknown cycle ``".
+        return Err(format!(
+            "--cycle {spec}: phase {} of {} is empty: join cycles as `A+B` (e.g. `park:600+us06`)",
+            k + 1,
+            phases.len()
+        ));
+    }
+    let parts = phases
+        .iter()
+        .map(|s| load_one(s, cycles_dir))
         .collect::<Result<Vec<_>, _>>()?;
     sequence::join(spec, parts)
 }
@@ -559,6 +568,19 @@ mod tests {
         load(name, Path::new("/nonexistent"))
             .unwrap()
             .stats("shipped")
+    }
+
+    /// An empty phase is named as one ("unknown cycle ``" said nothing of the `+`).
+    #[test]
+    fn an_empty_phase_of_a_sequence_is_named() {
+        for (spec, k, n) in [("udds+", 2, 2), ("udds++hwfet", 2, 3), ("+us06", 1, 2)] {
+            let e = load(spec, Path::new("/nonexistent")).unwrap_err();
+            assert!(
+                e.contains(&format!("phase {k} of {n} is empty")),
+                "{spec}: {e}"
+            );
+        }
+        assert!(load("udds + hwfet", Path::new("/nonexistent")).is_ok());
     }
 
     #[test]
