@@ -577,3 +577,18 @@ fn the_hvac_draws_its_electricity_not_the_heat_it_delivers() {
     assert_eq!((elec[0], elec[1]), (a.e_heater_elec_kj, b.e_heater_elec_kj));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A probe's row names its own time: `--at 0.5` was labelled "at 0 s".
+#[test]
+fn probe_rows_name_their_own_time() {
+    let mut o = opts(None);
+    o.at_s = vec![0.5, 42.25, 60.0];
+    let res = compare::run(&o).unwrap();
+    for want in [
+        "cabin T at 0.5 s, °C",
+        "cabin T at 42.25 s, °C",
+        "cabin RH at 60 s, %",
+    ] {
+        assert!(res.rows.iter().any(|r| r.metric == want), "{want}");
+    }
+}

@@ -17,14 +17,16 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
             values: results.iter().map(f).collect(),
         });
     };
+    // The probe's own time (to 0.01 s): `--at 0.5` was labelled "at 0 s".
+    let at = |k: usize| crate::check::shown((t_of(k) * 100.0).round() / 100.0);
     for &k in &times {
-        row(format!("cabin T at {:.0} s, °C", t_of(k)), &|r| {
+        row(format!("cabin T at {} s, °C", at(k)), &|r| {
             r.trace.probes[k].value().0
         });
     }
     row("cabin T final, °C".into(), &|r| r.summary.t_cabin_final_c);
     for &k in &times {
-        row(format!("cabin RH at {:.0} s, %", t_of(k)), &|r| {
+        row(format!("cabin RH at {} s, %", at(k)), &|r| {
             r.trace.probes[k].value().1
         });
     }
