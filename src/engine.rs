@@ -1002,19 +1002,17 @@ impl Engine {
             coolant_boiling_s: ice.then_some(t.coolant_boiling_s),
             fuel_hvac_g: ice.then_some(f.fuel_hvac_kg_s * 1e3),
             fuel_hvac_l: ice.then_some(fuel_l),
-            fuel_hvac_l_per_100km: ice.then(|| economy::l_per_100km(fuel_l, dist)),
+            // Per distance, as a share of the traction fuel and of the range: none where
+            // the car did not drive (a parked phase alone), not a 0 (or 100 %) that reads
+            // as a result.
+            fuel_hvac_l_per_100km: (ice && dist > 0.0).then(|| economy::l_per_100km(fuel_l, dist)),
             fuel_traction_l: ice.then_some(traction_l),
-            fuel_traction_l_per_100km: ice.then(|| economy::l_per_100km(traction_l, dist)),
-            fuel_hvac_pct: ice.then(|| {
-                if traction_l > 0.0 {
-                    100.0 * fuel_l / traction_l
-                } else {
-                    0.0
-                }
-            }),
+            fuel_traction_l_per_100km: (ice && dist > 0.0)
+                .then(|| economy::l_per_100km(traction_l, dist)),
+            fuel_hvac_pct: (ice && traction_l > 0.0).then(|| 100.0 * fuel_l / traction_l),
             ev_hvac_kwh: (!ice).then_some(f.p_hvac_battery_w / 3.6e6),
             ev_drive_kwh: (!ice).then_some(f.p_drive_battery_w / 3.6e6),
-            ev_range_penalty_pct: (!ice)
+            ev_range_penalty_pct: (!ice && dist > 0.0 && f.p_drive_battery_w > 0.0)
                 .then(|| economy::range_penalty_pct(f.p_drive_battery_w, f.p_hvac_battery_w)),
             residual_energy_j: t.residual_energy_j,
             residual_energy_max_step_j: t.residual_energy_max_j,

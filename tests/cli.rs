@@ -150,6 +150,50 @@ fn play_writes_trace_and_summary() {
     assert!(s.get("fuel_hvac_l").is_none() && s["ev_range_penalty_pct"].as_f64().unwrap() > 0.0);
 }
 
+/// A car that never moved has no per-distance figures: L/100 km, the HVAC's share of the
+/// traction fuel and the range penalty are absent (they were 0.0, 0.0 and 100 %), the fuel
+/// and battery energy themselves are there, and the table says why.
+#[test]
+fn a_parked_run_has_no_per_distance_figures() {
+    let d = tmp("parked-figures");
+    for pt in ["ice", "ev"] {
+        let o = cabin(
+            &d,
+            &[
+                "play",
+                "--cycle",
+                "park:600",
+                "--set",
+                &format!("vehicle.powertrain={pt}"),
+                "--set",
+                "control.mode=auto",
+                "--set",
+                "ambient.t_c=35",
+                "--summary",
+                "s.json",
+            ],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+        assert_eq!(s["distance_m"], 0.0);
+        for k in [
+            "fuel_hvac_l_per_100km",
+            "fuel_traction_l_per_100km",
+            "fuel_hvac_pct",
+            "ev_range_penalty_pct",
+        ] {
+            assert!(s.get(k).is_none(), "{pt}: {k} = {}", s[k]);
+        }
+        let table = String::from_utf8_lossy(&o.stdout);
+        assert!(table.contains("(no distance driven"), "{table}");
+        match pt {
+            "ice" => assert!(s["fuel_hvac_l"].as_f64().unwrap() > 0.0),
+            _ => assert!(s["ev_hvac_kwh"].as_f64().unwrap() > 0.0),
+        }
+    }
+}
+
 #[test]
 fn same_inputs_same_bytes() {
     let d = tmp("det");

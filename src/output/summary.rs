@@ -129,21 +129,20 @@ pub fn table(s: &Summary) -> String {
         let _ = writeln!(o, "  {:<16} {:>10.1}", "heater (elec.)", s.e_heater_elec_kj);
     }
     let _ = writeln!(o, "  {:<16} {:>10.1} g", "condensate", s.condensate_g);
-    if let (Some(g), Some(l), Some(l100)) = (s.fuel_hvac_g, s.fuel_hvac_l, s.fuel_hvac_l_per_100km)
-    {
+    if let (Some(g), Some(l)) = (s.fuel_hvac_g, s.fuel_hvac_l) {
         // Per distance only where the car went somewhere (a parked phase alone: none).
-        let per_km = if s.distance_m > 0.0 {
-            format!(" = {l100:.3} L/100 km")
-        } else {
-            " (no distance driven)".to_string()
+        let per_km = match s.fuel_hvac_l_per_100km {
+            Some(l100) => format!(" = {l100:.3} L/100 km"),
+            None => " (no distance driven)".to_string(),
         };
         let _ = writeln!(o, "fuel for hvac: {g:.1} g = {l:.3} L{per_km}");
     }
-    if let (Some(h), Some(d), Some(p)) = (s.ev_hvac_kwh, s.ev_drive_kwh, s.ev_range_penalty_pct) {
-        let _ = writeln!(
-            o,
-            "battery: hvac {h:.3} kWh, driving {d:.3} kWh → range penalty {p:.1} %"
-        );
+    if let (Some(h), Some(d)) = (s.ev_hvac_kwh, s.ev_drive_kwh) {
+        let penalty = match s.ev_range_penalty_pct {
+            Some(p) => format!(" → range penalty {p:.1} %"),
+            None => " (no distance driven: no range penalty)".to_string(),
+        };
+        let _ = writeln!(o, "battery: hvac {h:.3} kWh, driving {d:.3} kWh{penalty}");
     }
     let _ = writeln!(
         o,

@@ -325,9 +325,11 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         (Some(l), Some(l100), _, _) => {
             Some(format!("{:.1} mL of fuel ({l100:.2} L/100 km)", l * 1e3))
         }
+        (Some(l), None, _, _) => Some(format!("{:.1} mL of fuel", l * 1e3)),
         (_, _, Some(kwh), Some(pen)) => Some(format!(
             "{kwh:.3} kWh from the battery ({pen:.1} % of the range)"
         )),
+        (_, _, Some(kwh), None) => Some(format!("{kwh:.3} kWh from the battery")),
         _ => None,
     };
     if let (Some(cb), Some(ca)) = (cost(sb), cost(sa)) {

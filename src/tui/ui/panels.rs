@@ -231,8 +231,14 @@ pub fn energy(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
                 l * 1e3,
                 l100
             )),
+            (Some(l), None, _, _) => {
+                Line::from(format!(" HVAC fuel {:.1} mL (no distance driven)", l * 1e3))
+            }
             (_, _, Some(kwh), Some(p)) => {
                 Line::from(format!(" HVAC battery {kwh:.3} kWh · range −{p:.1} %"))
+            }
+            (_, _, Some(kwh), None) => {
+                Line::from(format!(" HVAC battery {kwh:.3} kWh (no distance driven)"))
             }
             _ => Line::from(""),
         },
