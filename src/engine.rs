@@ -911,7 +911,12 @@ impl Engine {
             distance_m: s.distance_m,
             pose,
             rpm: o.rpm,
-            gear: o.gear + 1,
+            // An EV has no gearbox: gear 0 (its single reduction is not a gear to show).
+            gear: if self.model.params().vehicle.powertrain == Powertrain::Ice {
+                o.gear + 1
+            } else {
+                0
+            },
             t_cabin_c: o.t_cabin_c,
             rh_cabin: psychro::rh_from_w(o.t_cabin_c, o.w_cabin, p),
             w_cabin_kg_kg: o.w_cabin,

@@ -194,6 +194,45 @@ fn a_parked_run_has_no_per_distance_figures() {
     }
 }
 
+/// An EV has no engine and no gearbox: its trace's `rpm` and `gear` are 0 (they showed an
+/// idling 800 rpm and gears 1–6); an engine's turn with the speed.
+#[test]
+fn an_ev_shows_no_engine_speed_and_no_gear() {
+    let d = tmp("ev-rpm");
+    for pt in ["ev", "ice"] {
+        let o = cabin(
+            &d,
+            &[
+                "play",
+                "--cycle",
+                "lap",
+                "--set",
+                &format!("vehicle.powertrain={pt}"),
+                "--out",
+                "t.csv",
+                "-q",
+            ],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = fs::read_to_string(d.join("t.csv")).unwrap();
+        let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+        let (rpm, gear, v) = (col("rpm"), col("gear"), col("speed_mps"));
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        let moving = rows.iter().filter(|r| r[v] > 5.0);
+        if pt == "ev" {
+            assert!(rows.iter().all(|r| r[rpm] == 0.0 && r[gear] == 0.0));
+        } else {
+            assert!(moving.clone().count() > 10);
+            assert!(moving.clone().all(|r| r[rpm] > 700.0 && r[gear] >= 1.0));
+        }
+    }
+}
+
 #[test]
 fn same_inputs_same_bytes() {
     let d = tmp("det");

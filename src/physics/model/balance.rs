@@ -376,7 +376,8 @@ fn hvac_store_rates(
 #[inline(always)]
 fn firewall(i: &Inputs, x: &Vars, t_c: f64, ice: bool) -> (f64, f64, f64) {
     let (p, d, k) = (i.p, i.d, i.k);
-    let rpm = if k.parked {
+    // An engine's speed: none parked (the engine off), none in an EV (no engine).
+    let rpm = if k.parked || !ice {
         0.0
     } else {
         p.vehicle.rpm(i.gear, k.speed_mps)
