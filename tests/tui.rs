@@ -584,3 +584,28 @@ fn a_long_cycle_name_is_shortened_not_cut() {
         "{top}"
     );
 }
+
+/// An EV's speed panel shows no engine speed and no gear (it read "0 rpm · gear 0" once
+/// the trace dropped the ICE's shift model for an EV; "800 rpm · gear 1" before that); an
+/// engine's shows both.
+#[test]
+fn an_ev_s_speed_panel_has_no_rpm_or_gear() {
+    for (pt, has) in [("ev", false), ("ice", true)] {
+        let mut b = cabin::config::ConfigBuilder::new();
+        b.set(crate::common::TUI_DT_SET).unwrap();
+        b.set(&format!("vehicle.powertrain={pt}")).unwrap();
+        let c = cycle::load("lap", Path::new("cycles")).unwrap();
+        let mut a = App::new(b.build().unwrap(), c, Path::new("cycles")).unwrap();
+        for _ in 0..200 {
+            a.step_once();
+        }
+        let screen = render(&a, 80, 24);
+        let top = screen.lines().nth(1).unwrap();
+        assert!(top.contains("km/h"), "{top}");
+        assert_eq!(
+            top.contains("rpm") && top.contains("gear"),
+            has,
+            "{pt}: {top}"
+        );
+    }
+}
