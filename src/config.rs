@@ -550,6 +550,14 @@ impl ConfigBuilder {
         Ok(cfg)
     }
 
+    /// Where `key` was last given (`FILE: line N`, `--set …`), if a layer gave it.
+    pub fn given_at(&self, key: &str) -> Option<String> {
+        self.origins
+            .iter()
+            .any(|(k, _, _)| k == key)
+            .then(|| self.origin(key))
+    }
+
     fn origin(&self, key: &str) -> String {
         match self.origins.iter().rev().find(|(k, _, _)| k == key) {
             Some((_, src, Some(line))) => format!("{src}: line {line}"),

@@ -107,26 +107,17 @@ fn config(p: &Procedure, files: &[std::path::PathBuf], sets: &[String]) -> Resul
     b.set("control.setpoint_c=22")?;
     for f in files {
         b.file(f)?;
-        // A file's control mode or AC switch would be overridden without a word, as a
-        // `--set`'s would (below): refused the same way.
-        let text = std::fs::read_to_string(f).unwrap_or_default();
-        let table: toml::Table = text.parse().unwrap_or_default();
-        let given = |section: &str, key: &str| {
-            table
-                .get(section)
-                .and_then(|t| t.as_table())
-                .is_some_and(|t| t.contains_key(key))
-        };
-        for (section, key) in [("control", "mode"), ("hvac", "ac")] {
-            if given(section, key) {
-                return Err(format!(
-                    "{}: [{section}] {key}: procedure {} sets {section}.{key} itself (the \
-                     climate control off through the soak, then auto; the compressor on in \
-                     one run and off in the other): leave it out of the file",
-                    f.display(),
-                    p.name
-                ));
-            }
+    }
+    // A file's control mode or AC switch would be overridden without a word, as a `--set`'s
+    // would (below): refused the same way, naming where it was given.
+    for key in ["control.mode", "hvac.ac"] {
+        if let Some(at) = b.given_at(key) {
+            return Err(format!(
+                "{at}: procedure {} sets {key} itself (the climate control off through the \
+                 soak, then auto; the compressor on in one run and off in the other): leave it \
+                 out of the file",
+                p.name
+            ));
         }
     }
     for s in sets {

@@ -106,7 +106,7 @@ fn the_report_says_what_was_run() {
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        crate::common::stderr(&o).contains("manual.toml: [control] mode: procedure sc03 sets"),
+        crate::common::stderr(&o).contains("manual.toml: line 2: procedure sc03 sets control.mode"),
         "{}",
         crate::common::stderr(&o)
     );
