@@ -118,47 +118,32 @@ pub fn speed(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let cursor = [(t, 0.0), (t, vmax)];
     let kmh = s.speed_mps * 3.6;
     let head = || Span::styled(" speed ", th.title());
-    // An EV has no engine speed and no gear to show (its trace has 0 for both).
+    // The title's forms, longest first (`fit` takes the first that fits). An EV has no
+    // engine speed and no gear to show (its trace has 0 for both).
     let ev = app.engine().params().vehicle.powertrain != crate::physics::vehicle::Powertrain::Ice;
-    let title = if ev {
-        fit(
-            area.width.saturating_sub(2),
-            vec![
-                Line::from(vec![
-                    head(),
-                    Span::raw(format!(
-                        "{:.1} m/s ({kmh:.0} km/h) · electric ",
-                        s.speed_mps
-                    )),
-                ]),
-                Line::from(vec![head(), Span::raw(format!("{kmh:.0} km/h "))]),
-            ],
-        )
+    let (rpm, gear) = (s.out.rpm, s.gear);
+    let forms = if ev {
+        vec![
+            format!("{:.1} m/s ({kmh:.0} km/h) · electric ", s.speed_mps),
+            format!("{kmh:.0} km/h "),
+        ]
     } else {
-        fit(
-            area.width.saturating_sub(2),
-            vec![
-                Line::from(vec![
-                    head(),
-                    Span::raw(format!(
-                        "{:.1} m/s ({kmh:.0} km/h) · {:.0} rpm · gear {} ",
-                        s.speed_mps, s.out.rpm, s.gear
-                    )),
-                ]),
-                Line::from(vec![
-                    head(),
-                    Span::raw(format!(
-                        "{kmh:.0} km/h · {:.0} rpm · gear {} ",
-                        s.out.rpm, s.gear
-                    )),
-                ]),
-                Line::from(vec![
-                    head(),
-                    Span::raw(format!("{kmh:.0} km/h · g{} ", s.gear)),
-                ]),
-            ],
-        )
+        vec![
+            format!(
+                "{:.1} m/s ({kmh:.0} km/h) · {rpm:.0} rpm · gear {gear} ",
+                s.speed_mps
+            ),
+            format!("{kmh:.0} km/h · {rpm:.0} rpm · gear {gear} "),
+            format!("{kmh:.0} km/h · g{gear} "),
+        ]
     };
+    let title = fit(
+        area.width.saturating_sub(2),
+        forms
+            .into_iter()
+            .map(|text| Line::from(vec![head(), Span::raw(text)]))
+            .collect(),
+    );
     let end = app.engine().end_s().max(1.0);
     let x = Axis::default().bounds([0.0, end]).style(th.dim());
     // The small chart has no room for a time axis: the whole cycle is its width.
