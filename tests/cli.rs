@@ -214,21 +214,21 @@ fn an_ev_shows_no_engine_speed_and_no_gear() {
             ],
         );
         assert!(o.status.success(), "{}", stderr(&o));
-        let text = fs::read_to_string(d.join("t.csv")).unwrap();
-        let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-        let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
-        let (rpm, gear, v) = (col("rpm"), col("gear"), col("speed_mps"));
-        let rows: Vec<Vec<f64>> = text
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-            .collect();
-        let moving = rows.iter().filter(|r| r[v] > 5.0);
+        let c = crate::common::trace_columns(&fs::read_to_string(d.join("t.csv")).unwrap());
+        let rows = c["rpm"].iter().zip(&c["gear"]).zip(&c["speed_mps"]);
+        let moving: Vec<_> = rows.clone().filter(|(_, v)| **v > 5.0).collect();
         if pt == "ev" {
-            assert!(rows.iter().all(|r| r[rpm] == 0.0 && r[gear] == 0.0));
+            assert!(
+                rows.clone()
+                    .all(|((rpm, gear), _)| *rpm == 0.0 && *gear == 0.0)
+            );
         } else {
-            assert!(moving.clone().count() > 10);
-            assert!(moving.clone().all(|r| r[rpm] > 700.0 && r[gear] >= 1.0));
+            assert!(moving.len() > 10);
+            assert!(
+                moving
+                    .iter()
+                    .all(|((rpm, gear), _)| **rpm > 700.0 && **gear >= 1.0)
+            );
         }
     }
 }

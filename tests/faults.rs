@@ -3,7 +3,9 @@
 //! Each ends with a clear message and a status that says what happened, never a panic, and
 //! keeps what was done.
 
-use crate::common::{cabin, command, no_panic, signal, stderr, tmp, wait_for_lines, whole_rows};
+use crate::common::{
+    cabin, command, no_panic, signal, stderr, tmp, trace_columns, wait_for_lines, whole_rows,
+};
 use std::fs;
 use std::process::Stdio;
 
@@ -238,13 +240,8 @@ fn play_stops_on_sigint_sigterm_and_sighup() {
         assert!(dur > 10.0 && dur < 1369.0, "{dur}");
         // The trace ends where the run stopped, on the summary's final state (it ended a
         // row short: the summary at 42.0 s, the last row at 41.00).
-        let csv = fs::read_to_string(d.join("t.csv")).unwrap();
-        let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-        let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
-        let col = |name: &str| -> f64 {
-            let i = head.iter().position(|h| *h == name).unwrap();
-            last[i].parse().unwrap()
-        };
+        let cols = trace_columns(&fs::read_to_string(d.join("t.csv")).unwrap());
+        let col = |name: &str| *cols[name].last().unwrap();
         assert!(
             (col("time_s") - dur).abs() < 0.005,
             "{sig}: {} against {dur}",
@@ -446,14 +443,8 @@ fn a_stopped_run_s_summary_does_not_depend_on_its_trace() {
     let (a, b) = (read("a.json"), read("b.json"));
     assert_eq!(a, b);
     assert_eq!(a["duration_s"], 30.5);
-    let csv = fs::read_to_string(d.join("t.csv")).unwrap();
-    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
-    let col = |name: &str| -> f64 {
-        last[head.iter().position(|h| *h == name).unwrap()]
-            .parse()
-            .unwrap()
-    };
+    let cols = trace_columns(&fs::read_to_string(d.join("t.csv")).unwrap());
+    let col = |name: &str| *cols[name].last().unwrap();
     assert_eq!(col("time_s"), 30.5);
     assert!((col("rh_cabin") - a["rh_cabin_final"].as_f64().unwrap()).abs() < 1e-5);
     assert!((col("distance_m") - a["distance_m"].as_f64().unwrap()).abs() < 0.006);

@@ -49,6 +49,19 @@ fn remove_stale(prefix: &str) {
     }
 }
 
+/// A trace CSV's columns by name, every row's number in each (the `play --out` format).
+pub fn trace_columns(csv: &str) -> std::collections::HashMap<String, Vec<f64>> {
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); head.len()];
+    for l in lines {
+        for (c, x) in cols.iter_mut().zip(l.split(',')) {
+            c.push(x.parse().expect("a number"));
+        }
+    }
+    head.into_iter().map(String::from).zip(cols).collect()
+}
+
 /// Its standard error as text.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
