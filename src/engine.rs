@@ -833,12 +833,15 @@ fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setp
     tot.residual_co2_max_kg = fmax(tot.residual_co2_max_kg, r_c.abs());
     tot.t_cabin_max_c = fmax(tot.t_cabin_max_c, t_cabin_c);
     tot.t_cabin_sum_c_s += t_cabin_c * dt;
-    if tot.time_to_air_comfort_s.is_none() && (t_cabin_c - setpoint_c).abs() <= 1.0 {
+    // Comfort is what the climate control brings: a soak with it off passes through the
+    // band on its way up, and that is no time to comfort (userpass4 #2).
+    let on = m.params().control.mode != ControlMode::Off;
+    if on && tot.time_to_air_comfort_s.is_none() && (t_cabin_c - setpoint_c).abs() <= 1.0 {
         tot.time_to_air_comfort_s = Some(t);
     }
     // On the operative temperature (air and surfaces as the occupant feels them); computed
     // only until comfort is reached.
-    if tot.time_to_comfort_s.is_none() && (m.out_t_operative_c() - setpoint_c).abs() <= 1.0 {
+    if on && tot.time_to_comfort_s.is_none() && (m.out_t_operative_c() - setpoint_c).abs() <= 1.0 {
         tot.time_to_comfort_s = Some(t);
     }
     if tot.time_to_fog_s.is_none() && m.out_glass_condensing() {

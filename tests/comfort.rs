@@ -190,3 +190,26 @@ fn pmv_outside_iso_7730_is_flagged() {
     );
     assert!(!cabin::output::summary::table(&s).contains("ISO 7730"));
 }
+
+/// A soak with the climate control off warms through the comfort band (20 → 60 °C past the
+/// 22 °C set-point) and brings no comfort: both times stay empty. The same soak with the
+/// automatic control on has them.
+#[test]
+fn no_time_to_comfort_with_the_climate_control_off() {
+    let soak = ["cabin.t_init_c=20", "ambient.t_c=42", "occupants.count=0"];
+    let with = |mode: &str| {
+        let mut sets = soak.to_vec();
+        sets.push(mode);
+        observed("park:900", 1, &sets)
+    };
+    let (rows, off) = with("control.mode=off");
+    let passed = rows
+        .iter()
+        .any(|r| (r.t_cabin_c - r.setpoint_c).abs() <= 1.0);
+    assert!(passed, "the soak passes through the band");
+    assert!(rows.last().unwrap().t_cabin_c > 30.0, "and leaves it");
+    assert_eq!(off.time_to_comfort_s, None, "{off:?}");
+    assert_eq!(off.time_to_air_comfort_s, None, "{off:?}");
+    let (_, auto) = with("control.mode=auto");
+    assert!(auto.time_to_air_comfort_s.is_some(), "{auto:?}");
+}
