@@ -546,6 +546,7 @@ impl Engine {
             accel_mps2: s.accel_mps2,
             a_lat_mps2,
             grade: s.grade,
+            grade_per_s: s.grade_per_s,
             yaw_rad,
             parked: self.cycle.is_parked(s.pass_t_s),
         }
@@ -559,6 +560,7 @@ impl Engine {
                 accel_mps2: g.accel_mps2,
                 distance_m,
                 grade: g.grade,
+                grade_per_s: 0.0,
                 index: 0,
                 pass_t_s: self.last_t_s,
             };
@@ -696,6 +698,7 @@ impl Engine {
             let mut kb = ka;
             kb.t_s = b;
             kb.speed_mps = fmax(ka.speed_mps + ka.accel_mps2 * (b - a), 0.0);
+            kb.grade = ka.grade + ka.grade_per_s * (b - a);
             let r = self.model.step_piece(b - a, &ka, &kb, first);
             if let Err(e) = r {
                 self.error = Some(e);
@@ -805,6 +808,7 @@ fn given_kinematics(g: &Given, f: f64, t_s: f64) -> Kinematics {
         accel_mps2: g.accel_mps2,
         a_lat_mps2: 0.0,
         grade: g.grade,
+        grade_per_s: 0.0,
         yaw_rad: g.yaw_rad,
         parked: false,
     }

@@ -996,3 +996,73 @@ fn a_downhill_ev_says_why_it_has_no_range_penalty() {
     );
     assert!(!table.contains("no distance driven"), "{table}");
 }
+
+/// A sample's grade is the road's at that instant, linear to the next as the speed is: a
+/// climb that starts at 0 and is 0.1 from the next second on, at 20 m/s for 20 s, rises
+/// `20 (∫₀¹ sin(atan 0.1t) dt + 19 sin(atan 0.1))` = 38.81 m, against 39.80 m at 0.1
+/// throughout (a held first grade would give 19/20 of it: userpass6 #2). An EV with a
+/// lossless drivetrain and full regeneration pays m g Δz for it, so the two climbs' drive
+/// energies over the flat run's are in the ratio of their rises.
+#[test]
+fn the_grade_is_linear_between_samples() {
+    let d = tmp("grade-linear");
+    let write = |name: &str, grade: &dyn Fn(u32) -> f64| {
+        let mut csv = String::from("time_s,speed_mps,grade\n");
+        for t in 0..=20 {
+            csv.push_str(&format!("{t},20,{}\n", grade(t)));
+        }
+        fs::write(d.join(name), csv).unwrap();
+    };
+    write("flat.csv", &|_| 0.0);
+    write("step.csv", &|t| if t == 0 { 0.0 } else { 0.1 });
+    write("const.csv", &|_| 0.1);
+    let drive_kwh = |name: &str| {
+        let o = cabin(
+            &d,
+            &[
+                "play",
+                "--cycle",
+                name,
+                "--set",
+                "vehicle.powertrain=ev",
+                "--set",
+                "vehicle.drivetrain_eff=1",
+                "--set",
+                "vehicle.regen_eff=1",
+                "--set",
+                "vehicle.ev_aux_w=0",
+                "--set",
+                "control.mode=off",
+                "--summary",
+                "s.json",
+            ],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+        s["ev_drive_kwh"].as_f64().unwrap()
+    };
+    let flat = drive_kwh("flat.csv");
+    let ratio = (drive_kwh("step.csv") - flat) / (drive_kwh("const.csv") - flat);
+    // ∫₀¹ sin(atan 0.1t) dt by Simpson's rule on 1,000 panels.
+    let f = |t: f64| (0.1 * t).atan().sin();
+    let n = 1000;
+    let simpson: f64 = (0..=n)
+        .map(|i| {
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            w * f(i as f64 / n as f64)
+        })
+        .sum::<f64>()
+        / (3.0 * n as f64);
+    let expected = (simpson + 19.0 * f(1.0)) / (20.0 * f(1.0));
+    assert!(
+        (ratio - expected).abs() < 2e-3,
+        "climb ratio {ratio}, expected {expected} (a held grade: 0.95)"
+    );
+}

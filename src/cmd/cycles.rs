@@ -26,8 +26,13 @@ pub fn run(a: CyclesArgs) -> Result<ExitCode, Fail> {
             "cycle", "duration", "distance", "max", "mean", "idle"
         );
         for s in list.iter().filter_map(|r| r.as_ref().ok()) {
+            // A route's climb after its source (the other cycles have none to show).
+            let climb = match (s.elevation_gain_m, s.elevation_loss_m) {
+                (Some(u), Some(d)) => format!(" (elevation +{u:.0} m, -{d:.0} m)"),
+                _ => String::new(),
+            };
             t.push_str(&format!(
-                "{:<22} {:>7.0} s {:>7.2} km {:>5.1} km/h {:>5.1} km/h {:>5.1}%  {}\n",
+                "{:<22} {:>7.0} s {:>7.2} km {:>5.1} km/h {:>5.1} km/h {:>5.1}%  {}{climb}\n",
                 s.name,
                 s.duration_s,
                 s.distance_m / 1e3,

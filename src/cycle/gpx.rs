@@ -1087,7 +1087,8 @@ pub fn load(path: &Path, p: &GpxParams) -> Result<(Cycle, GpxRoute), String> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| file.clone());
-    let cycle = route.to_cycle(&name, p).map_err(with_file)?;
+    let mut cycle = route.to_cycle(&name, p).map_err(with_file)?;
+    cycle.elevation_gain_loss_m = Some(route.elevation_gain_loss_m());
     Ok((cycle, route))
 }
 

@@ -51,6 +51,9 @@ pub struct Cycle {
     pub laps: usize,
     /// Parked phases (at rest, engine off) as spans of a pass, s (`park:SECONDS`).
     pub parked_s: Vec<(f64, f64)>,
+    /// A GPX route's elevation gain and loss over one pass, m, as gpxpy reports them
+    /// (`GpxRoute::elevation_gain_loss_m`); None for other cycles.
+    pub elevation_gain_loss_m: Option<(f64, f64)>,
 }
 
 /// A segment of the cycle remembered between samples (`Cycle::sample_in`); the default
@@ -66,7 +69,9 @@ pub struct Segment {
     v0_mps: f64,
     a_mps2: f64,
     d0_m: f64,
+    /// Grade at the segment's start, and its change per second (linear, as the speed).
     grade: f64,
+    grade_per_s: f64,
     /// The segment's index: where a search starts.
     index: usize,
 }
@@ -89,6 +94,7 @@ impl Default for Segment {
             a_mps2: 0.0,
             d0_m: 0.0,
             grade: 0.0,
+            grade_per_s: 0.0,
             index: 0,
         }
     }
@@ -111,6 +117,8 @@ pub struct CycleSample {
     pub accel_mps2: f64,
     pub distance_m: f64,
     pub grade: f64,
+    /// How fast the grade changes here (linear between samples), 1/s.
+    pub grade_per_s: f64,
     /// Index of the segment the instant falls in, and the time within the pass.
     pub index: usize,
     pub pass_t_s: f64,
@@ -128,6 +136,10 @@ pub struct CycleStats {
     pub idle_share: f64,
     pub samples: usize,
     pub source: String,
+    /// A GPX route's elevation gain and loss, m, as gpxpy reports them (null for other
+    /// cycles: their grades are the road's, not a log's elevations).
+    pub elevation_gain_m: Option<f64>,
+    pub elevation_loss_m: Option<f64>,
 }
 
 impl Cycle {
@@ -143,6 +155,7 @@ impl Cycle {
             distance_m: Vec::new(),
             laps: 1,
             parked_s: Vec::new(),
+            elevation_gain_loss_m: None,
         };
         c.fill_distance();
         c
@@ -244,7 +257,8 @@ impl Cycle {
                 speed_mps,
                 accel_mps2: seg.a_mps2,
                 distance_m: distance_m + seg.lap_d_m,
-                grade: seg.grade,
+                grade: seg.grade + seg.grade_per_s * (tp - seg.lo_s),
+                grade_per_s: seg.grade_per_s,
                 index: seg.index,
                 pass_t_s: tp,
             };
@@ -273,7 +287,8 @@ impl Cycle {
             v0_mps: self.speed_mps[i],
             a_mps2: s.accel_mps2,
             d0_m: self.distance_m[i],
-            grade: s.grade,
+            grade: self.grade.get(i).copied().unwrap_or(0.0),
+            grade_per_s: s.grade_per_s,
             index: i,
         }
     }
@@ -288,6 +303,7 @@ impl Cycle {
                 distance_m: self.distance_m[n - 1]
                     + self.speed_mps[n - 1] * (t_s - self.time_s[n - 1]),
                 grade: self.grade.last().copied().unwrap_or(0.0),
+                grade_per_s: 0.0,
                 index: n - 1,
                 pass_t_s: t_s,
             };
@@ -307,13 +323,23 @@ impl Cycle {
             speed_mps,
             accel_mps2: a,
             distance_m,
-            grade: if self.grade.is_empty() {
-                0.0
-            } else {
-                self.grade[i]
-            },
+            grade: self.grade.get(i).copied().unwrap_or(0.0)
+                + self.grade_slope_per_s(i) * (t_s - t0),
+            grade_per_s: self.grade_slope_per_s(i),
             index: i,
             pass_t_s: t_s,
+        }
+    }
+
+    /// How fast the grade changes through segment `i`, 1/s: each sample's grade is the
+    /// road's there (a route's is centred on the point), so between samples it is linear as
+    /// the speed is, and the climb `∫ v·grade dt` is the trapezoid's, not a left sum that
+    /// was 3.5 % off a hilly route's net rise (userpass6 #2). 0 without grades.
+    #[inline(always)]
+    fn grade_slope_per_s(&self, i: usize) -> f64 {
+        match (self.grade.get(i), self.grade.get(i + 1)) {
+            (Some(g0), Some(g1)) => (g1 - g0) / (self.time_s[i + 1] - self.time_s[i]),
+            _ => 0.0,
         }
     }
 
@@ -344,6 +370,8 @@ impl Cycle {
             idle_share: if dur > 0.0 { idle / dur } else { 0.0 },
             samples: self.time_s.len(),
             source: source.to_string(),
+            elevation_gain_m: self.elevation_gain_loss_m.map(|(u, _)| u * laps),
+            elevation_loss_m: self.elevation_gain_loss_m.map(|(_, d)| d * laps),
         }
     }
 }

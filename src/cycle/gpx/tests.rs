@@ -70,6 +70,12 @@ fn real_car_route_matches_gpxpy_and_the_geodesic() {
         (u - up).abs() < 1e-9 && (d - down).abs() < 1e-9,
         "{u} {d} vs {up} {down}"
     );
+    // And `cabin cycles` lists them (userpass6 #1: docs/routes.md said so, nothing did).
+    let st = c.stats("file");
+    assert_eq!(
+        (st.elevation_gain_m, st.elevation_loss_m),
+        (Some(u), Some(d))
+    );
     // Duration: the file's 514 s, and the cycle lasts as long.
     assert_eq!(r.duration_s(), duration);
     assert_eq!(c.duration_s(), 514.0);

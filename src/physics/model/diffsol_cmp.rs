@@ -57,6 +57,7 @@ impl Ctx {
             accel_mps2: 0.0,
             a_lat_mps2: 0.0,
             grade: 0.0,
+            grade_per_s: 0.0,
             yaw_rad: 0.0,
             parked: false,
         };

@@ -98,8 +98,10 @@ pub struct Kinematics {
     pub accel_mps2: f64,
     /// Lateral acceleration, positive toward the left, m/s².
     pub a_lat_mps2: f64,
-    /// Road grade (rise over run).
+    /// Road grade (rise over run), and how fast it changes (the cycle's is linear between
+    /// its samples), 1/s.
     pub grade: f64,
+    pub grade_per_s: f64,
     /// Yaw of the vehicle, radians counter-clockwise from east.
     pub yaw_rad: f64,
     /// Parked with the engine off (a `park:` phase): no engine or exhaust heat, no idle
@@ -109,13 +111,15 @@ pub struct Kinematics {
 
 impl Kinematics {
     /// The kinematics `s` seconds into a piece of `dt` seconds that starts here and ends at
-    /// `end`: the cycle's speed is linear between its samples, the rest is held.
+    /// `end`: the cycle's speed and grade are linear between its samples, the rest is held.
     #[inline(always)]
     pub fn along(&self, end: &Kinematics, dt: f64, s: f64) -> Kinematics {
         let mut k = *self;
         k.t_s = self.t_s + s;
         if dt > 0.0 {
-            k.speed_mps = self.speed_mps + (end.speed_mps - self.speed_mps) * (s / dt);
+            let f = s / dt;
+            k.speed_mps = self.speed_mps + (end.speed_mps - self.speed_mps) * f;
+            k.grade = self.grade + (end.grade - self.grade) * f;
         }
         k
     }
@@ -840,7 +844,7 @@ impl Model {
     }
 
     /// Advance the state by `dt` seconds from kinematics `k0` (start) to `k1` (end; the
-    /// speed is linear between them, the acceleration, grade, heading and parking `k0`'s:
+    /// speed and the grade are linear between them, the acceleration, heading and parking `k0`'s:
     /// the engine gives one piece of the cycle between two of its samples). The solver
     /// takes as many steps as the tolerance needs (`solver.rs`); gear, sun and the body's
     /// attitude are sampled once at the start. The evaluation at the start is what
