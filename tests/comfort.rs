@@ -212,4 +212,11 @@ fn no_time_to_comfort_with_the_climate_control_off() {
     assert_eq!(off.time_to_air_comfort_s, None, "{off:?}");
     let (_, auto) = with("control.mode=auto");
     assert!(auto.time_to_air_comfort_s.is_some(), "{auto:?}");
+    // The table says why there is none rather than "never".
+    let t = cabin::output::summary::table(&off);
+    assert!(
+        t.contains("within 1 K of the set-point: not counted (climate control off)"),
+        "{t}"
+    );
+    assert!(cabin::output::summary::table(&auto).contains("air after"));
 }

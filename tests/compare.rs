@@ -592,3 +592,32 @@ fn probe_rows_name_their_own_time() {
         assert!(res.rows.iter().any(|r| r.metric == want), "{want}");
     }
 }
+
+/// An "AC off" variant has no time to comfort, and the report says it is not counted rather
+/// than that the cabin never got there (the soak passes through the band; userpass4 #2).
+#[test]
+fn a_variant_with_the_climate_control_off_has_no_time_to_comfort_counted() {
+    let dir = crate::common::tmp("ttc_off");
+    let o = CompareOptions {
+        cycle: "park:600".into(),
+        sets: vec![
+            "ambient.t_c=42".into(),
+            "cabin.t_init_c=20".into(),
+            "control.mode=auto".into(),
+        ],
+        variants: vec![
+            Variant::parse("A", "control.setpoint_c=22").unwrap(),
+            Variant::parse("B", "control.mode=off").unwrap(),
+        ],
+        out: Some(dir.clone()),
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    compare::run(&o).unwrap();
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(
+        report.contains("is not counted (climate control off) in B; in A after"),
+        "{report}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

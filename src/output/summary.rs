@@ -83,12 +83,22 @@ pub fn table(s: &Summary) -> String {
         Some(t) => format!("after {t:.0} s"),
         None => "never".into(),
     };
-    let _ = writeln!(
-        o,
-        "  within 1 K of the set-point: operative {}, air {}",
-        within(s.time_to_comfort_s),
-        within(s.time_to_air_comfort_s)
-    );
+    if s.control_mode == "off" && s.time_to_comfort_s.is_none() && s.time_to_air_comfort_s.is_none()
+    {
+        // Comfort is counted only while the climate control runs ("never" would say the
+        // cabin never passed through the band, which a soak does).
+        let _ = writeln!(
+            o,
+            "  within 1 K of the set-point: not counted (climate control off)"
+        );
+    } else {
+        let _ = writeln!(
+            o,
+            "  within 1 K of the set-point: operative {}, air {}",
+            within(s.time_to_comfort_s),
+            within(s.time_to_air_comfort_s)
+        );
+    }
     let _ = writeln!(
         o,
         "  driver at the end: radiant {:.2} °C, operative {:.2} °C, PMV {:.2}, PPD {:.0} %",

@@ -337,7 +337,12 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     }
     // 5. Comfort is the operative temperature's (air and walls' radiation), which can stay
     //    off while the air is at the set-point: said so, not to read as a contradiction.
+    let off = |s: &Summary| s.control_mode == "off" && s.time_to_comfort_s.is_none();
     let _ = match (sb.time_to_comfort_s, sa.time_to_comfort_s) {
+        _ if off(sb) && off(sa) => write!(
+            p,
+            "\nNeither runs the climate control: no time to comfort is counted."
+        ),
         (None, None) => write!(
             p,
             "\nThe operative temperature (air and the walls' radiation) comes within 1 K of \
@@ -351,12 +356,22 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         (Some(tb), None) => write!(
             p,
             "\nThe operative temperature (air and the walls' radiation) comes within 1 K of \
-             the set-point after {tb:.0} s in {bn}, never in {an}."
+             the set-point after {tb:.0} s in {bn}, {} in {an}.",
+            if off(sa) {
+                "not counted (climate control off)"
+            } else {
+                "never"
+            }
         ),
         (None, Some(ta)) => write!(
             p,
-            "\nThe operative temperature (air and the walls' radiation) never comes within \
-             1 K of the set-point in {bn}; in {an} after {ta:.0} s."
+            "\nThe operative temperature (air and the walls' radiation) {} in {bn}; in {an} \
+             after {ta:.0} s.",
+            if off(sb) {
+                "is not counted (climate control off)"
+            } else {
+                "never comes within 1 K of the set-point"
+            }
         ),
     };
     p
