@@ -826,6 +826,22 @@ fn steps_to(end_s: f64, dt_s: f64) -> u64 {
     n
 }
 
+/// Whether the climate control can condition the cabin's air now: comfort is what it
+/// brings, so a soak that passes through the band on its way up is no time to comfort
+/// (userpass4 #2, review30 #1). Not with it off; not in an ICE parked with its engine off
+/// (no compressor, no coolant flow); not in manual with the compressor off and the heat dial
+/// at 0 (the blower only ventilates).
+#[inline(always)]
+fn conditions_the_air(m: &Model) -> bool {
+    let p = m.params();
+    match p.control.mode {
+        ControlMode::Off => false,
+        _ if m.out().engine_off => false,
+        ControlMode::Manual => p.hvac.ac || p.hvac.heat > 0.0,
+        ControlMode::Auto | ControlMode::Ideal => true,
+    }
+}
+
 #[inline(always)]
 fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setpoint_c: f64) {
     let [r_e, r_w, r_c] = m.residuals();
@@ -837,9 +853,7 @@ fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setp
     tot.residual_co2_max_kg = fmax(tot.residual_co2_max_kg, r_c.abs());
     tot.t_cabin_max_c = fmax(tot.t_cabin_max_c, t_cabin_c);
     tot.t_cabin_sum_c_s += t_cabin_c * dt;
-    // Comfort is what the climate control brings: a soak with it off passes through the
-    // band on its way up, and that is no time to comfort (userpass4 #2).
-    let on = m.params().control.mode != ControlMode::Off;
+    let on = conditions_the_air(m);
     if on && tot.time_to_air_comfort_s.is_none() && (t_cabin_c - setpoint_c).abs() <= 1.0 {
         tot.time_to_air_comfort_s = Some(t);
     }

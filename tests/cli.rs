@@ -1016,13 +1016,15 @@ fn the_grade_is_linear_between_samples() {
     write("flat.csv", &|_| 0.0);
     write("step.csv", &|t| if t == 0 { 0.0 } else { 0.1 });
     write("const.csv", &|_| 0.1);
-    let drive_kwh = |name: &str| {
+    let drive_kwh = |name: &str, dt: &str| {
         let o = cabin(
             &d,
             &[
                 "play",
                 "--cycle",
                 name,
+                "--set",
+                dt,
                 "--set",
                 "vehicle.powertrain=ev",
                 "--set",
@@ -1042,8 +1044,15 @@ fn the_grade_is_linear_between_samples() {
             serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
         s["ev_drive_kwh"].as_f64().unwrap()
     };
-    let flat = drive_kwh("flat.csv");
-    let ratio = (drive_kwh("step.csv") - flat) / (drive_kwh("const.csv") - flat);
+    // Steps of the samples' second, and of 0.3 s (the grade then sampled inside a segment).
+    for dt in ["sim.dt_s=1", "sim.dt_s=0.3"] {
+        let flat = drive_kwh("flat.csv", dt);
+        let ratio = (drive_kwh("step.csv", dt) - flat) / (drive_kwh("const.csv", dt) - flat);
+        check_ratio(ratio, dt);
+    }
+}
+
+fn check_ratio(ratio: f64, dt: &str) {
     // ∫₀¹ sin(atan 0.1t) dt by Simpson's rule on 1,000 panels.
     let f = |t: f64| (0.1 * t).atan().sin();
     let n = 1000;
@@ -1063,6 +1072,36 @@ fn the_grade_is_linear_between_samples() {
     let expected = (simpson + 19.0 * f(1.0)) / (20.0 * f(1.0));
     assert!(
         (ratio - expected).abs() < 2e-3,
-        "climb ratio {ratio}, expected {expected} (a held grade: 0.95)"
+        "{dt}: climb ratio {ratio}, expected {expected} (a held grade: 0.95)"
     );
+}
+
+/// `cabin cycles` lists a GPX route's elevation gain and loss (docs/routes.md): the reference
+/// straight climb rises 100 m (gpxpy's figures), a drive cycle has none.
+#[test]
+fn cabin_cycles_lists_a_routes_elevation() {
+    let d = tmp("cycles-elevation");
+    fs::create_dir_all(d.join("cycles")).unwrap();
+    let src =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/gpx_climb.gpx");
+    fs::copy(src, d.join("cycles/climb.gpx")).unwrap();
+    let o = cabin(&d, &["cycles", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let list: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let by = |name: &str| {
+        list.as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+            .clone()
+    };
+    let climb = by("climb");
+    assert!((climb["elevation_gain_m"].as_f64().unwrap() - 100.0).abs() < 1e-9);
+    assert_eq!(climb["elevation_loss_m"].as_f64(), Some(0.0));
+    assert!(by("udds")["elevation_gain_m"].is_null());
+    let o = cabin(&d, &["cycles"]);
+    let table = String::from_utf8_lossy(&o.stdout);
+    let line = table.lines().find(|l| l.starts_with("climb ")).unwrap();
+    assert!(line.ends_with("(elevation +100 m, -0 m)"), "{line}");
 }

@@ -191,32 +191,55 @@ fn pmv_outside_iso_7730_is_flagged() {
     assert!(!cabin::output::summary::table(&s).contains("ISO 7730"));
 }
 
-/// A soak with the climate control off warms through the comfort band (20 → 60 °C past the
-/// 22 °C set-point) and brings no comfort: both times stay empty. The same soak with the
-/// automatic control on has them.
+/// A soak warms through the comfort band (20 → 42 °C past the 22 °C set-point) and brings no
+/// comfort where the climate control cannot condition the air: with it off, in an ICE parked
+/// with its engine off (auto: no compressor), in manual with the compressor off and the heat
+/// dial at 0. A parked EV in auto, from a 42 °C soak, cools to the set-point: its time counts.
 #[test]
-fn no_time_to_comfort_with_the_climate_control_off() {
+fn no_time_to_comfort_where_the_climate_control_cannot_condition_the_air() {
     let soak = ["cabin.t_init_c=20", "ambient.t_c=42", "occupants.count=0"];
-    let with = |mode: &str| {
+    let with = |more: &[&str]| {
         let mut sets = soak.to_vec();
-        sets.push(mode);
+        sets.extend_from_slice(more);
         observed("park:900", 1, &sets)
     };
-    let (rows, off) = with("control.mode=off");
-    let passed = rows
-        .iter()
-        .any(|r| (r.t_cabin_c - r.setpoint_c).abs() <= 1.0);
-    assert!(passed, "the soak passes through the band");
-    assert!(rows.last().unwrap().t_cabin_c > 30.0, "and leaves it");
-    assert_eq!(off.time_to_comfort_s, None, "{off:?}");
-    assert_eq!(off.time_to_air_comfort_s, None, "{off:?}");
-    let (_, auto) = with("control.mode=auto");
-    assert!(auto.time_to_air_comfort_s.is_some(), "{auto:?}");
+    for more in [
+        &["control.mode=off"][..],
+        &["control.mode=auto"],
+        &["control.mode=manual", "hvac.ac=false", "hvac.heat=0"],
+    ] {
+        let (rows, s) = with(more);
+        let passed = rows
+            .iter()
+            .any(|r| (r.t_cabin_c - r.setpoint_c).abs() <= 1.0);
+        assert!(passed, "{more:?}: the soak passes through the band");
+        assert!(
+            rows.last().unwrap().t_cabin_c > 30.0,
+            "{more:?}: and leaves it"
+        );
+        assert_eq!(s.time_to_comfort_s, None, "{more:?}: {s:?}");
+        assert_eq!(s.time_to_air_comfort_s, None, "{more:?}: {s:?}");
+    }
+    let (_, off) = with(&["control.mode=off"]);
     // The table says why there is none rather than "never".
     let t = cabin::output::summary::table(&off);
     assert!(
         t.contains("within 1 K of the set-point: not counted (climate control off)"),
         "{t}"
     );
-    assert!(cabin::output::summary::table(&auto).contains("air after"));
+    let (rows, ev) = with(&[
+        "control.mode=auto",
+        "vehicle.powertrain=ev",
+        "cabin.t_init_c=42",
+    ]);
+    let air = ev
+        .time_to_air_comfort_s
+        .expect("the EV cools to the set-point");
+    let first = rows
+        .iter()
+        .find(|r| (r.t_cabin_c - r.setpoint_c).abs() <= 1.0)
+        .map(|r| r.time_s);
+    assert!((first.unwrap() - air).abs() < 1e-9, "{first:?} {air}");
+    assert!((rows.last().unwrap().t_cabin_c - 22.0).abs() < 1.0);
+    assert!(cabin::output::summary::table(&ev).contains("air after"));
 }

@@ -594,15 +594,17 @@ fn probe_rows_name_their_own_time() {
 }
 
 /// An "AC off" variant has no time to comfort, and the report says it is not counted rather
-/// than that the cabin never got there (the soak passes through the band; userpass4 #2).
+/// than that the cabin never got there (the soak passes through the band; userpass4 #2);
+/// the other variant, a parked EV in auto, cools its air to the set-point in 15 min but not
+/// the operative temperature, and is said to be "never" (review30 #2: it said "in neither").
 #[test]
 fn a_variant_with_the_climate_control_off_has_no_time_to_comfort_counted() {
     let dir = crate::common::tmp("ttc_off");
     let o = CompareOptions {
-        cycle: "park:600".into(),
+        cycle: "park:900".into(),
         sets: vec![
             "ambient.t_c=42".into(),
-            "cabin.t_init_c=20".into(),
+            "vehicle.powertrain=ev".into(),
             "control.mode=auto".into(),
         ],
         variants: vec![
@@ -616,7 +618,10 @@ fn a_variant_with_the_climate_control_off_has_no_time_to_comfort_counted() {
     compare::run(&o).unwrap();
     let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(
-        report.contains("is not counted (climate control off) in B; in A after"),
+        report.contains(
+            "never comes within 1 K of the set-point in A; in B the time to comfort is not \
+             counted (climate control off)."
+        ),
         "{report}"
     );
     let _ = std::fs::remove_dir_all(&dir);

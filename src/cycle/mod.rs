@@ -718,8 +718,22 @@ mod tests {
     #[test]
     fn segment_sampling_is_sample() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-        for (name, laps, dt) in [("udds", 3, 0.1), ("hwfet", 2, 0.37), ("us06", 1, 0.25)] {
-            let c = load(name, dir).unwrap().repeated(laps);
+        for (name, laps, dt) in [
+            ("udds", 3, 0.1),
+            ("hwfet", 2, 0.37),
+            ("us06", 1, 0.25),
+            ("graded", 2, 0.3),
+        ] {
+            let c = if name == "graded" {
+                // A grade that changes every sample: inside a segment it is linear.
+                let mut c = load("hwfet", dir).unwrap();
+                c.grade = (0..c.time_s.len())
+                    .map(|i| 0.05 * (i as f64 * 0.7).sin())
+                    .collect();
+                c.repeated(laps)
+            } else {
+                load(name, dir).unwrap().repeated(laps)
+            };
             let mut seg = Segment::default();
             let n = (c.duration_s() / dt).ceil() as u64 + 3;
             for k in 0..n {
@@ -728,6 +742,21 @@ mod tests {
             }
             for t in [5.0, 700.3, 0.0, 1e9] {
                 assert_eq!(c.sample_in(t, &mut seg), c.sample(t, 0), "{name} at {t} s");
+            }
+        }
+    }
+
+    /// Between two samples the grade is their linear interpolation, and its rate their
+    /// difference over the time between.
+    #[test]
+    fn the_grade_is_linear_inside_a_segment() {
+        let mut c = Cycle::new("g", vec![0.0, 2.0, 4.0], vec![10.0, 10.0, 10.0]);
+        c.grade = vec![0.0, 0.1, -0.1];
+        let mut seg = Segment::default();
+        for (t, g, rate) in [(0.5, 0.025, 0.05), (1.5, 0.075, 0.05), (3.0, 0.0, -0.1)] {
+            for s in [c.sample(t, 0), c.sample_in(t, &mut seg)] {
+                assert!((s.grade - g).abs() < 1e-15, "{t}: {s:?}");
+                assert!((s.grade_per_s - rate).abs() < 1e-15, "{t}: {s:?}");
             }
         }
     }

@@ -27,11 +27,14 @@ pub fn parse_park(spec: &str) -> Option<Result<Cycle, String>> {
 
 /// The phases driven back to back: times run on, each phase's first sample merges with the
 /// last phase's end (both standing: the EPA cycles start and end at rest), grade is kept
-/// (flat where a phase has none), parked spans move with their phase.
+/// (flat where a phase has none; at a junction the phase before's, or the next one's first
+/// where the phase before is flat), parked spans move with their phase.
 pub fn join(spec: &str, parts: Vec<Cycle>) -> Result<Cycle, String> {
     let mut t = vec![0.0];
     let mut v = vec![parts.first().map_or(0.0, |c| c.speed_mps[0])];
-    let mut g = vec![0.0];
+    let first_grade = |c: &Cycle| c.grade.first().copied().unwrap_or(0.0);
+    let mut g = vec![parts.first().map_or(0.0, first_grade)];
+    let mut graded_before = true;
     let mut parked = Vec::new();
     let any_grade = parts.iter().any(|c| !c.grade.is_empty());
     for c in &parts {
@@ -52,6 +55,12 @@ pub fn join(spec: &str, parts: Vec<Cycle>) -> Result<Cycle, String> {
         for &(a, b) in &c.parked_s {
             parked.push((t0 + a, t0 + b));
         }
+        // The junction's grade: the phase before's last, unless it has none (review30 #3:
+        // every phase's first grade was dropped, 2.5 % of a climb that starts at one).
+        if !graded_before {
+            *g.last_mut().expect("one sample") = first_grade(c);
+        }
+        graded_before = !c.grade.is_empty();
         for i in 1..c.time_s.len() {
             t.push(t0 + c.time_s[i]);
             v.push(c.speed_mps[i]);
@@ -69,6 +78,19 @@ pub fn join(spec: &str, parts: Vec<Cycle>) -> Result<Cycle, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A climb joined to itself is the climb twice, its first grade kept; a flat phase
+    /// before a graded one takes the graded one's first grade at the junction.
+    #[test]
+    fn a_joined_climb_keeps_its_grades() {
+        let mut climb = Cycle::new("c", vec![0.0, 1.0, 2.0], vec![20.0, 20.0, 20.0]);
+        climb.grade = vec![0.1, 0.1, 0.1];
+        let c = join("c+c", vec![climb.clone(), climb.clone()]).unwrap();
+        assert_eq!(c.grade, vec![0.1; 5]);
+        let flat = Cycle::new("f", vec![0.0, 1.0], vec![20.0, 20.0]);
+        let c = join("f+c", vec![flat, climb]).unwrap();
+        assert_eq!(c.grade, vec![0.0, 0.1, 0.1, 0.1]);
+    }
 
     #[test]
     fn park_then_drive_is_one_cycle() {

@@ -311,6 +311,7 @@ pub(super) fn eval(i: &Inputs, x: &Vars, dst: &mut Eval) {
     o.infiltration_kg_s = m_inf;
     o.p_wheel_w = p_wheel;
     o.rpm = rpm;
+    o.engine_off = ice && k.parked;
     o.h_out_w_m2k = walls.g_conv_w_k / i.d.walls.area_out_m2;
     (o.vent, o.evap_out, o.ac) = (lp.vent_shown, lp.evap_out, lp.ac);
     (o.t_glass_in_c, o.film_g_m2) = (glass.t_inner_c, glass.film_g_m2);

@@ -171,6 +171,8 @@ pub struct StepOut {
     /// Wheel power (negative braking), W.
     pub p_wheel_w: f64,
     pub rpm: f64,
+    /// An ICE parked with its engine off: no compressor, no engine heat, no coolant flow.
+    pub engine_off: bool,
     /// Stored energy after the step, J.
     pub stored_energy_j: f64,
 }

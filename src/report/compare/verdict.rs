@@ -337,41 +337,44 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     }
     // 5. Comfort is the operative temperature's (air and walls' radiation), which can stay
     //    off while the air is at the set-point: said so, not to read as a contradiction.
+    // A variant whose climate control is off has no time counted (docs/cli.md).
     let off = |s: &Summary| s.control_mode == "off" && s.time_to_comfort_s.is_none();
+    let op = "The operative temperature (air and the walls' radiation)";
     let _ = match (sb.time_to_comfort_s, sa.time_to_comfort_s) {
         _ if off(sb) && off(sa) => write!(
             p,
             "\nNeither runs the climate control: no time to comfort is counted."
         ),
-        (None, None) => write!(
-            p,
-            "\nThe operative temperature (air and the walls' radiation) comes within 1 K of \
-             the set-point in neither."
-        ),
+        (None, None) if off(sb) || off(sa) => {
+            let (on, o) = if off(sb) { (an, bn) } else { (bn, an) };
+            write!(
+                p,
+                "\n{op} never comes within 1 K of the set-point in {on}; in {o} the time to \
+                 comfort is not counted (climate control off)."
+            )
+        }
+        (None, None) => write!(p, "\n{op} comes within 1 K of the set-point in neither."),
         (Some(tb), Some(ta)) => write!(
             p,
-            "\nThe operative temperature (air and the walls' radiation) comes within 1 K of \
-             the set-point after {tb:.0} s in {bn}, {ta:.0} s in {an}."
+            "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}, {ta:.0} s in {an}."
+        ),
+        (Some(tb), None) if off(sa) => write!(
+            p,
+            "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}; in {an} the \
+             time to comfort is not counted (climate control off)."
         ),
         (Some(tb), None) => write!(
             p,
-            "\nThe operative temperature (air and the walls' radiation) comes within 1 K of \
-             the set-point after {tb:.0} s in {bn}, {} in {an}.",
-            if off(sa) {
-                "not counted (climate control off)"
-            } else {
-                "never"
-            }
+            "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}, never in {an}."
+        ),
+        (None, Some(ta)) if off(sb) => write!(
+            p,
+            "\nIn {bn} the time to comfort is not counted (climate control off); in {an} the \
+             operative temperature comes within 1 K of the set-point after {ta:.0} s."
         ),
         (None, Some(ta)) => write!(
             p,
-            "\nThe operative temperature (air and the walls' radiation) {} in {bn}; in {an} \
-             after {ta:.0} s.",
-            if off(sb) {
-                "is not counted (climate control off)"
-            } else {
-                "never comes within 1 K of the set-point"
-            }
+            "\n{op} never comes within 1 K of the set-point in {bn}; in {an} after {ta:.0} s."
         ),
     };
     p
