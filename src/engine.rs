@@ -88,6 +88,9 @@ pub struct Totals {
     pub time_to_comfort_s: Option<f64>,
     /// First time the cabin air is within 1 K of the set-point, s.
     pub time_to_air_comfort_s: Option<f64>,
+    /// Whether the climate control could condition the air at any step (the times to comfort
+    /// are counted only then).
+    pub conditioned: bool,
     /// First time cabin CO₂ is above each of [`CO2_LIMITS_PPM`], s.
     pub co2_above_s: [Option<f64>; 2],
     /// First time water condensed on a glass, s.
@@ -854,6 +857,7 @@ fn accumulate(tot: &mut Totals, m: &Model, t_cabin_c: f64, dt: f64, t: f64, setp
     tot.t_cabin_max_c = fmax(tot.t_cabin_max_c, t_cabin_c);
     tot.t_cabin_sum_c_s += t_cabin_c * dt;
     let on = conditions_the_air(m);
+    tot.conditioned |= on;
     if on && tot.time_to_air_comfort_s.is_none() && (t_cabin_c - setpoint_c).abs() <= 1.0 {
         tot.time_to_air_comfort_s = Some(t);
     }
@@ -1008,6 +1012,7 @@ impl Engine {
             },
             time_to_comfort_s: t.time_to_comfort_s,
             time_to_air_comfort_s: t.time_to_air_comfort_s,
+            comfort_counted: t.conditioned,
             t_mrt_final_c: sig.comfort.t_mrt_c,
             t_op_final_c: sig.comfort.t_op_c,
             pmv_final: sig.comfort.pmv,
@@ -1086,6 +1091,10 @@ pub struct Summary {
     pub time_to_comfort_s: Option<f64>,
     /// First time the cabin air is within 1 K of the set-point, s.
     pub time_to_air_comfort_s: Option<f64>,
+    /// Whether the climate control could condition the air at any step: without, the times
+    /// to comfort are not counted, and the table and compare's verdict say so (not in JSON).
+    #[serde(skip)]
+    pub comfort_counted: bool,
     /// The driver at the end: mean radiant and operative temperature (°C), PMV, PPD (%).
     pub t_mrt_final_c: f64,
     pub t_op_final_c: f64,

@@ -203,10 +203,16 @@ fn no_time_to_comfort_where_the_climate_control_cannot_condition_the_air() {
         sets.extend_from_slice(more);
         observed("park:900", 1, &sets)
     };
-    for more in [
-        &["control.mode=off"][..],
-        &["control.mode=auto"],
-        &["control.mode=manual", "hvac.ac=false", "hvac.heat=0"],
+    for (more, why) in [
+        (&["control.mode=off"][..], "climate control off"),
+        (
+            &["control.mode=auto"],
+            "the climate control could not condition the air",
+        ),
+        (
+            &["control.mode=manual", "hvac.ac=false", "hvac.heat=0"],
+            "the climate control could not condition the air",
+        ),
     ] {
         let (rows, s) = with(more);
         let passed = rows
@@ -219,14 +225,13 @@ fn no_time_to_comfort_where_the_climate_control_cannot_condition_the_air() {
         );
         assert_eq!(s.time_to_comfort_s, None, "{more:?}: {s:?}");
         assert_eq!(s.time_to_air_comfort_s, None, "{more:?}: {s:?}");
+        // The table says why there is none rather than "never".
+        let t = cabin::output::summary::table(&s);
+        assert!(
+            t.contains(&format!("within 1 K of the set-point: not counted ({why})")),
+            "{t}"
+        );
     }
-    let (_, off) = with(&["control.mode=off"]);
-    // The table says why there is none rather than "never".
-    let t = cabin::output::summary::table(&off);
-    assert!(
-        t.contains("within 1 K of the set-point: not counted (climate control off)"),
-        "{t}"
-    );
     let (rows, ev) = with(&[
         "control.mode=auto",
         "vehicle.powertrain=ev",

@@ -46,6 +46,15 @@ pub fn to_json_ended(s: &Summary, ending: &Ending) -> String {
     j
 }
 
+/// Why a run has no time to comfort counted (`Summary::comfort_counted` false).
+pub fn not_counted_why(s: &Summary) -> &'static str {
+    if s.control_mode == "off" {
+        "climate control off"
+    } else {
+        "the climate control could not condition the air"
+    }
+}
+
 /// A table for the terminal.
 pub fn table(s: &Summary) -> String {
     let mut o = String::new();
@@ -83,13 +92,13 @@ pub fn table(s: &Summary) -> String {
         Some(t) => format!("after {t:.0} s"),
         None => "never".into(),
     };
-    if s.control_mode == "off" && s.time_to_comfort_s.is_none() && s.time_to_air_comfort_s.is_none()
-    {
-        // Comfort is counted only while the climate control runs ("never" would say the
-        // cabin never passed through the band, which a soak does).
+    if !s.comfort_counted {
+        // Comfort is counted only while the climate control can condition the air ("never"
+        // would say the cabin never passed through the band, which a soak does).
         let _ = writeln!(
             o,
-            "  within 1 K of the set-point: not counted (climate control off)"
+            "  within 1 K of the set-point: not counted ({})",
+            not_counted_why(s)
         );
     } else {
         let _ = writeln!(

@@ -337,20 +337,24 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     }
     // 5. Comfort is the operative temperature's (air and walls' radiation), which can stay
     //    off while the air is at the set-point: said so, not to read as a contradiction.
-    // A variant whose climate control is off has no time counted (docs/cli.md).
-    let off = |s: &Summary| s.control_mode == "off" && s.time_to_comfort_s.is_none();
+    // A variant whose climate control could not condition the air (off, an ICE parked with
+    // its engine off, …) has no time counted (docs/cli.md).
+    let off = |s: &Summary| !s.comfort_counted;
+    let why = crate::output::summary::not_counted_why;
     let op = "The operative temperature (air and the walls' radiation)";
     let _ = match (sb.time_to_comfort_s, sa.time_to_comfort_s) {
         _ if off(sb) && off(sa) => write!(
             p,
-            "\nNeither runs the climate control: no time to comfort is counted."
+            "\nIn neither could the climate control condition the air: no time to comfort \
+             is counted."
         ),
         (None, None) if off(sb) || off(sa) => {
-            let (on, o) = if off(sb) { (an, bn) } else { (bn, an) };
+            let (on, o, so) = if off(sb) { (an, bn, sb) } else { (bn, an, sa) };
             write!(
                 p,
                 "\n{op} never comes within 1 K of the set-point in {on}; in {o} the time to \
-                 comfort is not counted (climate control off)."
+                 comfort is not counted ({}).",
+                why(so)
             )
         }
         (None, None) => write!(p, "\n{op} comes within 1 K of the set-point in neither."),
@@ -361,7 +365,8 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         (Some(tb), None) if off(sa) => write!(
             p,
             "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}; in {an} the \
-             time to comfort is not counted (climate control off)."
+             time to comfort is not counted ({}).",
+            why(sa)
         ),
         (Some(tb), None) => write!(
             p,
@@ -369,8 +374,9 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         ),
         (None, Some(ta)) if off(sb) => write!(
             p,
-            "\nIn {bn} the time to comfort is not counted (climate control off); in {an} the \
-             operative temperature comes within 1 K of the set-point after {ta:.0} s."
+            "\nIn {bn} the time to comfort is not counted ({}); in {an} the operative \
+             temperature comes within 1 K of the set-point after {ta:.0} s.",
+            why(sb)
         ),
         (None, Some(ta)) => write!(
             p,
