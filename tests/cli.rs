@@ -1053,23 +1053,10 @@ fn the_grade_is_linear_between_samples() {
 }
 
 fn check_ratio(ratio: f64, dt: &str) {
-    // ∫₀¹ sin(atan 0.1t) dt by Simpson's rule on 1,000 panels.
+    // ∫₀¹ sin(atan 0.1t) dt = ∫₀¹ 0.1t/√(1 + 0.01t²) dt = 10 (√1.01 − 1), by hand.
     let f = |t: f64| (0.1 * t).atan().sin();
-    let n = 1000;
-    let simpson: f64 = (0..=n)
-        .map(|i| {
-            let w = if i == 0 || i == n {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            w * f(i as f64 / n as f64)
-        })
-        .sum::<f64>()
-        / (3.0 * n as f64);
-    let expected = (simpson + 19.0 * f(1.0)) / (20.0 * f(1.0));
+    let first_second = 10.0 * (1.01f64.sqrt() - 1.0);
+    let expected = (first_second + 19.0 * f(1.0)) / (20.0 * f(1.0));
     assert!(
         (ratio - expected).abs() < 2e-3,
         "{dt}: climb ratio {ratio}, expected {expected} (a held grade: 0.95)"

@@ -339,17 +339,21 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     //    off while the air is at the set-point: said so, not to read as a contradiction.
     // A variant whose climate control could not condition the air (off, an ICE parked with
     // its engine off, …) has no time counted (docs/cli.md).
-    let off = |s: &Summary| !s.comfort_counted;
+    let uncounted = |s: &Summary| !s.comfort_counted;
     let why = crate::output::summary::not_counted_why;
     let op = "The operative temperature (air and the walls' radiation)";
     let _ = match (sb.time_to_comfort_s, sa.time_to_comfort_s) {
-        _ if off(sb) && off(sa) => write!(
+        _ if uncounted(sb) && uncounted(sa) => write!(
             p,
             "\nIn neither could the climate control condition the air: no time to comfort \
              is counted."
         ),
-        (None, None) if off(sb) || off(sa) => {
-            let (on, o, so) = if off(sb) { (an, bn, sb) } else { (bn, an, sa) };
+        (None, None) if uncounted(sb) || uncounted(sa) => {
+            let (on, o, so) = if uncounted(sb) {
+                (an, bn, sb)
+            } else {
+                (bn, an, sa)
+            };
             write!(
                 p,
                 "\n{op} never comes within 1 K of the set-point in {on}; in {o} the time to \
@@ -362,7 +366,7 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
             p,
             "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}, {ta:.0} s in {an}."
         ),
-        (Some(tb), None) if off(sa) => write!(
+        (Some(tb), None) if uncounted(sa) => write!(
             p,
             "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}; in {an} the \
              time to comfort is not counted ({}).",
@@ -372,7 +376,7 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
             p,
             "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}, never in {an}."
         ),
-        (None, Some(ta)) if off(sb) => write!(
+        (None, Some(ta)) if uncounted(sb) => write!(
             p,
             "\nIn {bn} the time to comfort is not counted ({}); in {an} the operative \
              temperature comes within 1 K of the set-point after {ta:.0} s.",
