@@ -189,6 +189,17 @@ pub const FAN_FLOOR_BAND_K: f64 = 2.0;
 /// not a switch, like the blower's [eng].
 pub const DEFROST_RAMP_K: f64 = 5.0;
 
+/// How far before a bound (of the discharge target, or of the integral at ± the bounds'
+/// span) the PI integral stops, K: over this band its rate falls linearly to zero instead of
+/// switching off at the bound. Conditional integration with a hard switch (Åström &
+/// Hägglund, *Advanced PID Control*, ISA 2006, §3.5) makes the integral's rate jump where
+/// the target meets its bound; while warming up, the state slides along that bound and the
+/// rate flips at every evaluation, which an error-controlled solver can only follow with
+/// rejected steps (a −7 °C EV UDDS in auto: 103 of 1,791 steps rejected, 38 Jacobians;
+/// with the band 5 and 5). A quarter kelvin of target is below what the controller shows
+/// (0.1 K) to move: the heater's energy by 0.04 %, the time to comfort by 4 s [eng].
+pub const ANTI_WINDUP_BAND_K: f64 = 0.25;
+
 /// What the controller senses: the sensors of a production automatic climate control.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sensed {
@@ -211,7 +222,7 @@ pub struct Sensed {
 
 /// The target discharge temperature TAO, °C, and the rate of the PI integral, K/s: the
 /// set-point, an ambient feed-forward and a PI on the cabin error, bounded, with
-/// conditional-integration anti-windup. The controller is continuous (its integral is a
+/// conditional-integration anti-windup (softened over [`ANTI_WINDUP_BAND_K`]). The controller is continuous (its integral is a
 /// state the solver integrates like any other), so its answer does not depend on a step:
 /// a production ECU samples at 10–100 Hz, far faster than the cabin's 16 s (docs/model.md,
 /// "Solver").
@@ -228,16 +239,17 @@ pub fn discharge_target(p: &ControlParams, s: &Sensed, integral: f64) -> (f64, f
     let u = base - p.kp_per_k * e - integral;
     // Integrate only when that does not push further into a bound, nor the integral past
     // the span of the bounds.
-    let rate = p.ki_per_k_s * e;
-    let saturated_same_way = (u <= lo && e > 0.0) || (u >= hi && e < 0.0);
+    // Integration slows to nothing over the last `ANTI_WINDUP_BAND_K` before a bound, so the
+    // rate is continuous: at either sign of `e` it is `ki e` times a factor in 0..1 (the two
+    // sides meet at `e = 0`, where the rate is 0 anyway).
     let span = hi - lo;
-    let at_limit = (integral >= span && rate > 0.0) || (integral <= -span && rate < 0.0);
-    let rate = if saturated_same_way || at_limit {
-        0.0
+    let room = |k: f64| (k / ANTI_WINDUP_BAND_K).clamp(0.0, 1.0);
+    let room = if e > 0.0 {
+        room(u - lo).min(room(span - integral))
     } else {
-        rate
+        room(hi - u).min(room(integral + span))
     };
-    (u.clamp(lo, hi), rate)
+    (u.clamp(lo, hi), p.ki_per_k_s * e * room)
 }
 
 /// The automatic controller's commands for a discharge target `tao_c` (the structure of a
@@ -541,6 +553,32 @@ mod tests {
         let (t, r) = discharge_target(&p, &sensed(22.0, -8.0), 0.0);
         assert!((t - (22.0 + 0.3 * 30.0)).abs() < 1e-12);
         assert_eq!(r, 0.0);
+    }
+
+    /// The integral's rate falls linearly to zero over the last quarter kelvin before the
+    /// bound, so it has no jump for the solver to chatter on. A cabin at 12 °C with a 22 °C
+    /// set-point in −8 °C air: e = −10, base 22 + 0.3·30 = 31, u = 31 + 8·10 − I = 111 − I
+    /// against the 70 °C bound (`discharge_max_c`, below the 90 °C hot side less 5 K): on it
+    /// while I ≤ 41, where the integral stands still; all of ki·e = −1 K/s from I = 41.25
+    /// (u a quarter kelvin below the bound), half of it at I = 41.125.
+    #[test]
+    fn the_integral_slows_to_its_bound_without_a_jump() {
+        let p = ControlParams::default();
+        let s = sensed(12.0, -8.0);
+        let rate = |i: f64| discharge_target(&p, &s, i).1;
+        assert_eq!(discharge_target(&p, &s, 0.0), (70.0, 0.0));
+        assert_eq!(rate(41.0), 0.0);
+        assert!((rate(41.125) + 0.5).abs() < 1e-12, "{}", rate(41.125));
+        assert!((rate(41.25) + 1.0).abs() < 1e-12, "{}", rate(41.25));
+        assert_eq!(rate(50.0), -1.0);
+        // Continuous across the band: no jump larger than its slope allows on a 1 mK grid.
+        let (mut last, mut worst) = (rate(40.0), 0.0f64);
+        for k in 1..=2000 {
+            let r = rate(40.0 + 2.0 * k as f64 / 2000.0);
+            worst = worst.max((r - last).abs());
+            last = r;
+        }
+        assert!(worst <= 0.001 / ANTI_WINDUP_BAND_K + 1e-12, "{worst}");
     }
 
     #[test]
