@@ -797,6 +797,27 @@ impl<'o> Run<'o> {
         }
     }
 
+    /// Evaluate the state reached, for a display between steps (the workbench's panels,
+    /// between frames and while paused): what is due at this instant applied, as the step
+    /// that starts here applies it, then the fluxes at the state, so that `signals()` shows
+    /// the instant `time_s()` names instead of the last step's start. The run's numbers do not
+    /// move: each step evaluates its start afresh, and rows are written from its own.
+    pub fn show_reached(&mut self) {
+        let e = &self.engine;
+        if self.ended
+            || self.failure.is_some()
+            || e.finished()
+            || e.is_given()
+            || e.error().is_some()
+        {
+            return;
+        }
+        self.apply_due_events();
+        if self.failure.is_none() {
+            self.engine.peek_at_stop();
+        }
+    }
+
     /// One step (with what falls due at it), for a consumer that watches every step.
     pub fn step(&mut self) -> State {
         self.run_to_step(self.engine.steps() + 1)

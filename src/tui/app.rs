@@ -410,6 +410,9 @@ impl App {
         self.meter.clock += wall;
         let t1 = self.engine().time_s();
         if t1 > t0 {
+            self.show_reached();
+        }
+        if t1 > t0 {
             let now = self.meter.clock;
             match self.meter.opened {
                 Some((w0, s0)) if now - w0 >= METER_WINDOW => {
@@ -520,10 +523,19 @@ impl App {
                     line: 0,
                 });
                 self.say(format!("{:.1} s: {} = {}", t, s.key(), s.value_toml()));
+                self.show_reached();
             }
             Err(e) => self.say(e),
         }
         self.dirty = true;
+    }
+
+    /// The panels at the instant the header names: the state reached evaluated (the
+    /// engine's signals are otherwise those of the last step's start, a step behind).
+    fn show_reached(&mut self) {
+        if self.summary.is_none() && self.live.is_some() {
+            self.live_mut().show_reached();
+        }
     }
 
     /// Put a message on the status line (for a few seconds).
@@ -616,6 +628,7 @@ impl App {
             Action::Step => {
                 if self.pacer.paused {
                     self.step_once();
+                    self.show_reached();
                 }
             }
             Action::Restart => self.restart(),
@@ -971,11 +984,14 @@ mod tests {
             a.tick(frame, frame);
         }
         assert_eq!(a.engine().steps(), per_s);
+        assert_eq!(a.signals().time_s, a.engine().time_s());
         a.handle(Action::Pause);
         a.tick(Duration::from_secs(1), frame);
         assert_eq!(a.engine().steps(), per_s);
         a.handle(Action::Step);
         assert_eq!(a.engine().steps(), per_s + 1);
+        // The panels show the instant the header names (userpass7 #1: a step behind).
+        assert_eq!(a.signals().time_s, a.engine().time_s());
         a.handle(Action::Pause);
         a.pacer.speed = crate::tui::pacer::SPEEDS.len() - 1;
         while a.summary.is_none() {
