@@ -69,6 +69,17 @@ fn table_equals_the_play_a_user_types() {
         assert_eq!(row(&res, "compressor, kJ")[i], f("e_compressor_kj"));
         assert_eq!(row(&res, "cabin T final, °C")[i], f("t_cabin_final_c"));
         assert_eq!(row(&res, "evaporator, kJ")[i], f("e_evap_kj"));
+        // A load's mean is play's energy over the duration (userpass7 #3: the rows' plain
+        // mean, a short last step weighed as a whole one, was 0.5-1.3 % off on the lap).
+        for l in cabin::physics::load::Load::NINE {
+            let (label, key) = (l.info().label, l.info().key);
+            let want = 1000.0 * f(&format!("{key}_kj")) / f("duration_s");
+            let got = row(&res, &format!("{label} mean, W"))[i];
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "{label}: {got} against {want}"
+            );
+        }
         let fuel = row(&res, "HVAC fuel, L/100 km")[i];
         match field(&s, "fuel_hvac_l_per_100km") {
             Some(x) => assert_eq!(fuel, x),
@@ -615,7 +626,7 @@ fn a_variant_with_the_climate_control_off_has_no_time_to_comfort_counted() {
         cycles_dir: PathBuf::from("cycles"),
         ..Default::default()
     };
-    compare::run(&o).unwrap();
+    let res = compare::run(&o).unwrap();
     let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(
         report.contains(
@@ -623,6 +634,21 @@ fn a_variant_with_the_climate_control_off_has_no_time_to_comfort_counted() {
              counted (climate control off)."
         ),
         "{report}"
+    );
+    // The table keeps the times to comfort where a variant has none, and says why
+    // (userpass7 #9: rows no variant had were dropped, and a dash stood for both).
+    let table = compare::table(&res);
+    let line = |metric: &str| {
+        let l = table.lines().find(|l| l.starts_with(metric));
+        l.unwrap_or_else(|| panic!("{metric} in {table}"))
+            .to_string()
+    };
+    let op = line("time to comfort (operative), s");
+    assert!(op.contains("never") && op.contains("not counted"), "{op}");
+    // A's air gets there (412 s at this writing); B's is not counted.
+    assert!(
+        line("time to comfort (air), s").contains("not counted"),
+        "{table}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -155,8 +155,8 @@ pub(super) fn report_html(
             .rsplit_once(", ")
             .map_or(row.metric.as_str(), |(n, _)| n);
         let _ = write!(o, "<tr><td>{}</td><td>{}</td>", html(name), html(unit));
-        for v in &row.values {
-            let _ = write!(o, "<td class=n>{}</td>", num(*v, unit));
+        for i in 0..row.values.len() {
+            let _ = write!(o, "<td class=n>{}</td>", row.shown(i, unit));
         }
         for i in 1..row.values.len() {
             let (d, pct) = diff(row, i);

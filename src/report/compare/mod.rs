@@ -124,11 +124,38 @@ pub struct VariantResult {
     pub interrupted: bool,
 }
 
+impl VariantResult {
+    /// Mean of a load over the run, W: the energy `play` reports (the solver's integrated
+    /// flows) over the duration, not an average of the trace's rows (which weighs a short last
+    /// step like a whole one, and samples the flows once a row).
+    pub fn load_mean_w(&self, l: Load) -> f64 {
+        let s = &self.summary;
+        if s.duration_s > 0.0 {
+            1000.0 * s.loads_kj[l] / s.duration_s
+        } else {
+            f64::NAN
+        }
+    }
+}
+
 /// One row of the difference table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
     pub metric: String,
     pub values: Vec<f64>,
+    /// What a value that is not a number means, per variant ("never", "not counted"); `—`
+    /// where this says nothing.
+    pub why_none: Vec<Option<&'static str>>,
+}
+
+impl Row {
+    /// Variant `i`'s value as shown in `unit`, or what its absence means.
+    pub fn shown(&self, i: usize, unit: &str) -> String {
+        match self.why_none.get(i).copied().flatten() {
+            Some(why) if !self.values[i].is_finite() => why.to_string(),
+            _ => table::num(self.values[i], unit),
+        }
+    }
 }
 
 pub struct CompareResult {

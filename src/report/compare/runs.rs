@@ -289,10 +289,17 @@ pub(super) fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Res
             }
             serde_json::json!({ "name": r.variant.name, "sets": r.variant.sets, "summary": summary })
         }).collect::<Vec<_>>(),
-        "table": res.rows.iter().map(|row| serde_json::json!({
-            "metric": row.metric,
-            "values": row.values.iter().map(|v| if v.is_finite() { serde_json::json!(v) } else { serde_json::Value::Null }).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
+        "table": res.rows.iter().map(|row| {
+            let mut j = serde_json::json!({
+                "metric": row.metric,
+                "values": row.values.iter().map(|v| if v.is_finite() { serde_json::json!(v) } else { serde_json::Value::Null }).collect::<Vec<_>>(),
+            });
+            // What a null means, where the table says it ("never", "not counted").
+            if !row.why_none.is_empty() {
+                j["why_none"] = serde_json::json!(row.why_none);
+            }
+            j
+        }).collect::<Vec<_>>(),
     });
     if res.interrupted {
         json["interrupted"] = serde_json::Value::Bool(true);

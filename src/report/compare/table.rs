@@ -15,6 +15,7 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
         rows.push(Row {
             metric,
             values: results.iter().map(f).collect(),
+            why_none: Vec::new(),
         });
     };
     // The probe's own time (to 0.01 s): `--at 0.5` was labelled "at 0 s".
@@ -43,7 +44,7 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
     });
     for (i, l) in Load::NINE.iter().enumerate() {
         let n = l.info().label;
-        row(format!("{n} mean, W"), &|r| r.trace.stats.load_mean(i));
+        row(format!("{n} mean, W"), &|r| r.load_mean_w(*l));
         row(format!("{n} peak, W"), &|r| r.trace.stats.load_peak(i));
     }
     row("h_out mean, W/m²K".into(), &|r| r.trace.stats.h_out_mean());
@@ -77,7 +78,22 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
         r.summary.ev_range_penalty_pct.unwrap_or(f64::NAN)
     });
     // Rows no variant has (fuel of an all-EV comparison) say nothing.
-    rows.retain(|r| r.values.iter().any(|v| v.is_finite()));
+    // The times to comfort are kept when no variant has one, saying why each has none: the
+    // cabin never got there, or the climate control could not condition the air.
+    let why = |r: &VariantResult| {
+        Some(if r.summary.comfort_counted {
+            "never"
+        } else {
+            "not counted"
+        })
+    };
+    for r in rows
+        .iter_mut()
+        .filter(|r| r.metric.starts_with("time to comfort"))
+    {
+        r.why_none = results.iter().map(why).collect();
+    }
+    rows.retain(|r| !r.why_none.is_empty() || r.values.iter().any(|v| v.is_finite()));
     rows
 }
 
@@ -202,8 +218,8 @@ pub fn table(res: &CompareResult) -> String {
     for row in &res.rows {
         let unit = unit_of(&row.metric);
         let mut line = format!("{:<mw$}", row.metric);
-        for v in &row.values {
-            let _ = write!(line, "{:>cw$}", num(*v, unit));
+        for i in 0..row.values.len() {
+            let _ = write!(line, "{:>cw$}", row.shown(i, unit));
         }
         for i in 1..row.values.len() {
             let (d, pct) = diff(row, i);

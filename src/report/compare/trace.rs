@@ -37,37 +37,63 @@ pub struct Trace {
     last: Option<Signals>,
 }
 
-/// Means and peaks of the nine loads and of h_out over every row.
+/// Time means of a few signals over the rows: the trapezoid between each row and the next
+/// (a run's last step, shorter than the rest, weighs what it lasted), or the one row's value.
+#[derive(Debug, Clone)]
+struct TimeMean<const N: usize> {
+    last: Option<(f64, [f64; N])>,
+    sum: [f64; N],
+    span_s: f64,
+}
+
+impl<const N: usize> Default for TimeMean<N> {
+    fn default() -> Self {
+        TimeMean {
+            last: None,
+            sum: [0.0; N],
+            span_s: 0.0,
+        }
+    }
+}
+
+impl<const N: usize> TimeMean<N> {
+    fn push(&mut self, t_s: f64, v: [f64; N]) {
+        if let Some((t0, v0)) = self.last {
+            let dt = t_s - t0;
+            for ((sum, a), b) in self.sum.iter_mut().zip(v0).zip(v) {
+                *sum += 0.5 * (a + b) * dt;
+            }
+            self.span_s += dt;
+        }
+        self.last = Some((t_s, v));
+    }
+
+    fn mean(&self, k: usize) -> f64 {
+        match self.last {
+            None => f64::NAN,
+            Some((_, v)) if self.span_s <= 0.0 => v[k],
+            Some(_) => self.sum[k] / self.span_s,
+        }
+    }
+}
+
+/// Peaks of the nine loads over every row, and the time mean of h_out (the loads' means are
+/// the summary's energies: [`VariantResult::load_mean_w`]).
 #[derive(Debug, Clone, Default)]
 pub struct Stats {
-    n: u64,
-    sum: [f64; 10],
-    peak: [f64; 10],
+    peak: [f64; 9],
+    h_out: TimeMean<1>,
 }
 
 impl Stats {
-    fn push(&mut self, v: &[f64; 10]) {
-        self.n += 1;
-        for ((sum, peak), &x) in self.sum.iter_mut().zip(&mut self.peak).zip(v) {
-            *sum += x;
+    fn push(&mut self, t_s: f64, loads: &[f64; 9], h_out: f64) {
+        for (peak, &x) in self.peak.iter_mut().zip(loads) {
             // The value of largest magnitude, with its sign.
             if x.abs() > peak.abs() {
                 *peak = x;
             }
         }
-    }
-
-    fn mean(&self, k: usize) -> f64 {
-        if self.n == 0 {
-            f64::NAN
-        } else {
-            self.sum[k] / self.n as f64
-        }
-    }
-
-    /// Mean of load `i` (in `Load::NINE`'s order), W.
-    pub fn load_mean(&self, i: usize) -> f64 {
-        self.mean(i)
+        self.h_out.push(t_s, [h_out]);
     }
 
     /// Peak of load `i`: the value of largest magnitude, with its sign, W.
@@ -75,63 +101,50 @@ impl Stats {
         self.peak[i]
     }
 
-    /// Mean outside convection coefficient, W/m²K.
+    /// Mean outside convection coefficient over the run's time, W/m²K.
     pub fn h_out_mean(&self) -> f64 {
-        self.mean(9)
+        self.h_out.mean(0)
     }
 }
 
-/// What the HVAC ran, as means over every row: in auto (or ideal, or off) the controller's
-/// doing, not the dashboard's settings.
+/// What the HVAC ran, as time means over the rows: in auto (or ideal, or off) the
+/// controller's doing, not the dashboard's settings.
 #[derive(Debug, Clone, Default)]
-pub struct Ran {
-    n: u64,
-    fan_kg_s: f64,
-    recirc_frac: f64,
-    compressor_on: f64,
-    t_vent_c: f64,
-}
+pub struct Ran(TimeMean<4>);
 
 impl Ran {
     fn push(&mut self, s: &Signals) {
-        self.n += 1;
-        self.fan_kg_s += s.out.fan_kg_s;
-        self.recirc_frac += s.out.recirc_frac;
-        self.compressor_on += f64::from(u8::from(s.out.ac));
-        self.t_vent_c += s.t_vent_c;
-    }
-
-    fn mean(&self, sum: f64) -> f64 {
-        if self.n == 0 {
-            f64::NAN
-        } else {
-            sum / self.n as f64
-        }
+        let on = f64::from(u8::from(s.out.ac));
+        self.0.push(
+            s.time_s,
+            [s.out.fan_kg_s, s.out.recirc_frac, on, s.t_vent_c],
+        );
     }
 
     /// Mean blower flow after its lag, kg/s.
     pub fn fan_kg_s(&self) -> f64 {
-        self.mean(self.fan_kg_s)
+        self.0.mean(0)
     }
 
     /// Mean recirculated share of the intake after the flap's lag, 0..1.
     pub fn recirc_frac(&self) -> f64 {
-        self.mean(self.recirc_frac)
+        self.0.mean(1)
     }
 
-    /// Share of the rows with the compressor running, 0..1.
+    /// Share of the time the compressor ran, 0..1 (its state at the rows, between them
+    /// by the trapezoid).
     pub fn compressor_on(&self) -> f64 {
-        self.mean(self.compressor_on)
+        self.0.mean(2)
     }
 
     /// Mean air temperature at the vents (the discharge), °C.
     pub fn t_vent_c(&self) -> f64 {
-        self.mean(self.t_vent_c)
+        self.0.mean(3)
     }
 }
 
 /// The cabin temperature and RH at a time, by linear interpolation between the rows on
-/// either side (held at the ends), found as the rows stream by.
+/// either side (the first row's before it; none after the last), found as the rows stream by.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Probe {
     pub t_s: f64,
@@ -165,7 +178,8 @@ impl Probe {
                 (a.1 + (b.1 - a.1) * f, a.2 + (b.2 - a.2) * f)
             }
             (_, Some(b)) => (b.1, b.2),
-            (Some(a), None) => (a.1, a.2),
+            // No row at or after the time: the run stopped before it (a signal), and its
+            // last state is not the state at this time.
             _ => (f64::NAN, f64::NAN),
         }
     }
@@ -205,12 +219,8 @@ impl Trace {
     /// on the current spacing.
     pub fn push(&mut self, s: &Signals) {
         let o = &s.out;
-        let mut v = [0.0; 10];
-        for (k, l) in Load::NINE.iter().enumerate() {
-            v[k] = o.flows.loads[*l];
-        }
-        v[9] = o.h_out_w_m2k;
-        self.stats.push(&v);
+        let loads = Load::NINE.map(|l| o.flows.loads[l]);
+        self.stats.push(s.time_s, &loads, o.h_out_w_m2k);
         self.ran.push(s);
         let p = (s.time_s, s.t_cabin_c, 100.0 * s.rh_cabin);
         for probe in &mut self.probes {
@@ -342,18 +352,11 @@ mod tests {
         tr.finish();
         let v: Vec<(f64, f64)> = tr.probes.iter().map(|p| p.value()).collect();
         let rh = |t: f64| t * 100.0 / 128.0;
-        assert_eq!(
-            v,
-            [
-                (21.25, rh(2.5)),
-                (22.0, rh(4.0)),
-                (20.0, 0.0),
-                (25.0, rh(10.0))
-            ]
-        );
+        assert_eq!(v[..3], [(21.25, rh(2.5)), (22.0, rh(4.0)), (20.0, 0.0),]);
+        // Past the last row the run had stopped (userpass7 #2): no value, not the last one.
+        assert!(v[3].0.is_nan() && v[3].1.is_nan());
         let hvac = Load::NINE.iter().position(|l| *l == Load::Hvac).unwrap();
-        // (0 − 1 + 2 − 3 + … + 10) / 11 = 5 / 11; the peak is +10 (the −9 is smaller).
-        assert_eq!(tr.stats.load_mean(hvac), 5.0 / 11.0);
+        // The peak is +10 (the −9 is smaller).
         assert_eq!(tr.stats.load_peak(hvac), 10.0);
         assert_eq!(tr.stats.h_out_mean(), 10.0);
         // A short run keeps every row.
@@ -361,7 +364,21 @@ mod tests {
         assert_eq!(Trace::at(&tr.t_cabin, 2.5), 21.25);
         let mut empty = Trace::new(&[1.0]);
         empty.finish();
-        assert!(empty.probes[0].value().0.is_nan() && empty.stats.load_mean(0).is_nan());
+        assert!(empty.probes[0].value().0.is_nan() && empty.stats.h_out_mean().is_nan());
+    }
+
+    /// The means weigh each row by the time to the next (the trapezoid), so a run's short
+    /// last step (the lap's 0.47 s) weighs what it lasted (userpass7 #3): 0, 2 and 4 at 0, 1
+    /// and 1.5 s give (1·1 + 0.5·3)/1.5 = 5/3, where the rows' plain mean is 2. One row is
+    /// its own mean.
+    #[test]
+    fn means_weigh_the_time_between_rows() {
+        let mut m = TimeMean::<1>::default();
+        m.push(0.0, [0.0]);
+        assert_eq!(m.mean(0), 0.0);
+        m.push(1.0, [2.0]);
+        m.push(1.5, [4.0]);
+        assert!((m.mean(0) - 5.0 / 3.0).abs() < 1e-15, "{}", m.mean(0));
     }
 
     /// A long run's figures keep at most FIGURE_POINTS evenly spaced rows and the last,

@@ -153,14 +153,7 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     //    loads ranked by the heat they moved.
     let loads: Vec<(&str, f64, f64)> = Load::NINE
         .iter()
-        .enumerate()
-        .map(|(k, l)| {
-            (
-                l.info().label,
-                a.trace.stats.load_mean(k),
-                b.trace.stats.load_mean(k),
-            )
-        })
+        .map(|l| (l.info().label, a.load_mean_w(*l), b.load_mean_w(*l)))
         .collect();
     let hvac_k = Load::NINE
         .iter()
