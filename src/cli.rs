@@ -202,11 +202,11 @@ pub fn listing(prefix: Option<&str>) -> Result<String, String> {
         .map(|(_, rule)| rule)
         .collect();
     let tui_keys = prefix.is_none_or(|p| "tui.keys".starts_with(p) || p.starts_with("tui.keys"));
-    let presets = prefix.is_none_or(|p| {
-        ["climates", "procedures"]
-            .iter()
-            .any(|s| s.starts_with(p) || p.starts_with(s))
-    });
+    // `cabin keys climates` the climates, `procedures` the procedures (userpass7 #10: each
+    // printed both).
+    let names = |s: &str| prefix.is_none_or(|p| s.starts_with(p) || p.starts_with(s));
+    let (climates, procedures) = (names("climates"), names("procedures"));
+    let presets = climates || procedures;
     if let Some(p) = prefix
         && keys.is_empty()
         && rules.is_empty()
@@ -252,8 +252,11 @@ pub fn listing(prefix: Option<&str>) -> Result<String, String> {
             actions.join(", ")
         );
     }
-    if presets {
-        climates_and_procedures(&mut o);
+    if climates {
+        climate_list(&mut o);
+    }
+    if procedures {
+        procedure_list(&mut o);
     }
     Ok(o)
 }
@@ -309,7 +312,7 @@ fn key_table(o: &mut String, keys: &[Key]) {
 }
 
 /// The shipped climates (each as the `KEY=VALUE`s it sets) and the procedures.
-fn climates_and_procedures(o: &mut String) {
+fn climate_list(o: &mut String) {
     let _ = writeln!(
         o,
         "\nClimates: `--climate NAME` in play, tui, compare and sweep, `climate=NAME` in \
@@ -324,6 +327,15 @@ fn climates_and_procedures(o: &mut String) {
         let sets: Vec<String> = leaves.iter().map(|(k, v)| format!("{k}={v}")).collect();
         let _ = writeln!(o, "  {} {}", pad(name, nw), sets.join(" "));
     }
+}
+
+fn procedure_list(o: &mut String) {
+    let nw = Config::default()
+        .climates
+        .keys()
+        .map(|n| n.len())
+        .max()
+        .unwrap_or(8);
     let _ = writeln!(
         o,
         "\nProcedures: `cabin procedure NAME`, AC on against AC off."

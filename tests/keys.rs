@@ -399,10 +399,15 @@ fn a_prefix_that_names_nothing_is_an_error_and_the_presets_are_found_by_name() {
             .map(String::from)
             .into()
     );
-    for (p, want) in [("climates", "phoenix_july"), ("procedures", "1800 s soak")] {
+    // Each the one it names (userpass7 #10: both printed both).
+    for (p, want, not) in [
+        ("climates", "phoenix_july", "1800 s soak"),
+        ("procedures", "1800 s soak", "phoenix_july"),
+    ] {
         let o = cabin(&d, &["keys", p]);
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success() && text.contains(want), "{p}: {text}");
+        assert!(!text.contains(not), "{p}: {text}");
         assert!(!text.contains("key default unit allowed"), "{p}: {text}");
     }
     let _ = std::fs::remove_dir_all(&d);

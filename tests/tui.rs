@@ -313,6 +313,26 @@ fn a_recording_started_mid_session_replays_the_session() {
 /// `--out` file (whole, flushed, the same rows `play` gives up to where it was left), each
 /// later run goes to a numbered file beside it (`live-2.csv`, `live-3.csv`), the same bytes
 /// `play` writes for that run, and the status line and the closing note name them.
+/// A session of one run says what its trace holds too (userpass7 #8): a quit leaves it
+/// partial, which only the list says.
+#[test]
+fn a_single_run_session_names_its_trace() {
+    let dir = tmp("tui-single-trace");
+    let out = dir.join("one.csv");
+    let mut a = app();
+    a.stream_csv(&out, 1.0).unwrap();
+    for _ in 0..40 {
+        a.step_once();
+    }
+    a.close().unwrap();
+    let note = a.outputs_note().unwrap();
+    assert!(note.starts_with("trace:\n"), "{note}");
+    assert!(
+        note.contains("one.csv (run 1: 5 rows, partial: lap to 4.0 s of 112 s)"),
+        "{note}"
+    );
+}
+
 #[test]
 fn restart_and_new_cycle_keep_every_trace() {
     let dir = tmp("tui-restart-trace");

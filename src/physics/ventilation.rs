@@ -69,12 +69,6 @@ pub fn load_w(m_inf_kg_s: f64, h_amb_j_kg: f64, h_cabin_j_kg: f64) -> f64 {
     m_inf_kg_s * (h_amb_j_kg - h_cabin_j_kg)
 }
 
-/// Its sensible part, W.
-#[inline(always)]
-pub fn sensible_w(m_inf_kg_s: f64, w_cabin: f64, t_amb_c: f64, t_cabin_c: f64) -> f64 {
-    m_inf_kg_s * crate::physics::psychro::cp_moist(w_cabin) * (t_amb_c - t_cabin_c)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -333,13 +333,15 @@ impl App {
         result
     }
 
-    /// What the session wrote, for after the terminal is back: the traces when there were
-    /// several runs (one alone is where `--out` said).
+    /// What the session wrote, for after the terminal is back: each trace with its rows and
+    /// whether its run reached the cycle's end (one alone too: a quit leaves it partial).
     pub fn outputs_note(&self) -> Option<String> {
-        (self.traces.len() > 1).then(|| {
-            let list: Vec<String> = self.traces.iter().map(|t| format!("  {t}")).collect();
-            format!("traces, one file per run:\n{}", list.join("\n"))
-        })
+        let list: Vec<String> = self.traces.iter().map(|t| format!("  {t}")).collect();
+        match list.len() {
+            0 => None,
+            1 => Some(format!("trace:\n{}", list[0])),
+            _ => Some(format!("traces, one file per run:\n{}", list.join("\n"))),
+        }
     }
 
     /// Record settings changes to a script file (`--record`), from the start.

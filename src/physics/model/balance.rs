@@ -306,8 +306,6 @@ pub(super) fn eval(i: &Inputs, x: &Vars, dst: &mut Eval) {
     o.flows.glass_water_kg_s = glass.m_dot_kg_s;
     o.flows.throughput_w = walls.q_out_w.abs() + sol.abs_sum_w + q_walls.abs() + q_air.abs();
     o.t_cabin_c = t_c;
-    o.q_ven_sens_w = ventilation::sensible_w(m_inf, w_c, amb.t_c, t_c);
-    o.q_hvac_fresh_w = m_fresh * (amb.h_j_kg - h_c);
     o.infiltration_kg_s = m_inf;
     o.p_wheel_w = p_wheel;
     o.rpm = rpm;

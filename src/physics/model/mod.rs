@@ -150,10 +150,6 @@ pub struct StepOut {
     pub h_out_w_m2k: f64,
     /// The loads and every other integrated flow.
     pub flows: Flows,
-    /// Sensible part of the ventilation load, W.
-    pub q_ven_sens_w: f64,
-    /// Fresh-air part of the HVAC load: (1 − r) ṁ (h_amb − h_cabin), W.
-    pub q_hvac_fresh_w: f64,
     /// The air at the vents (its vapour part) and leaving the coil.
     pub vent: Air,
     pub evap_out: Air,
