@@ -311,7 +311,7 @@ fn key_table(o: &mut String, keys: &[Key]) {
     }
 }
 
-/// The shipped climates (each as the `KEY=VALUE`s it sets) and the procedures.
+/// The shipped climates, each as the `KEY=VALUE`s it sets.
 fn climate_list(o: &mut String) {
     let _ = writeln!(
         o,
@@ -329,6 +329,7 @@ fn climate_list(o: &mut String) {
     }
 }
 
+/// The procedures, their names padded as the climates' are (one column when both print).
 fn procedure_list(o: &mut String) {
     let nw = Config::default()
         .climates

@@ -798,9 +798,11 @@ impl<'o> Run<'o> {
     }
 
     /// Evaluate the state reached, for a display between steps (the workbench's panels,
-    /// between frames and while paused): what is due at this instant applied, as the step
-    /// that starts here applies it, then the fluxes at the state, so that `signals()` shows
-    /// the instant `time_s()` names instead of the last step's start. The run's numbers do not
+    /// between frames and while paused), so that `signals()` shows the instant `time_s()`
+    /// names instead of the last step's start. Nothing is taken that the step starting here
+    /// takes: no weather update and no script event due at this instant (a live setting at
+    /// the same instant comes before them, as its replay has it; review31 #1), so at such an
+    /// instant the panels show the outside air of the update before. The run's numbers do not
     /// move: each step evaluates its start afresh, and rows are written from its own.
     pub fn show_reached(&mut self) {
         let e = &self.engine;
@@ -812,10 +814,7 @@ impl<'o> Run<'o> {
         {
             return;
         }
-        self.apply_due_events();
-        if self.failure.is_none() {
-            self.engine.peek_at_stop();
-        }
+        self.engine.peek();
     }
 
     /// One step (with what falls due at it), for a consumer that watches every step.

@@ -171,6 +171,51 @@ fn record_then_replay_is_identical() {
     assert!(live == replay, "live and replayed traces differ");
 }
 
+/// With a weather file, a setting pressed at the instant of a weather update (every 10 s)
+/// replays as it ran live, though the panels are evaluated between the steps (review31 #1:
+/// that evaluation took the update ahead of the key, so live the key's ambient held for
+/// 10 s where the replay let the weather override it at once). Stepped while paused, as a
+/// user does, so the panels' evaluation runs after every step.
+#[test]
+fn a_key_at_a_weather_update_replays_as_live() {
+    let dir = tmp("tui-weather-replay");
+    let (live_csv, script, replay_csv) = session_files(&dir);
+    let weather = "weather.file=\"cycles/weather/723170TYA.CSV\"";
+    let mut b = cabin::config::ConfigBuilder::new();
+    b.set(crate::common::TUI_DT_SET).unwrap();
+    b.set(weather).unwrap();
+    let c = cycle::load("lap", Path::new("cycles")).unwrap();
+    let mut a = App::new(b.build().unwrap(), c, Path::new("cycles")).unwrap();
+    a.stream_csv(&live_csv, 1.0).unwrap();
+    a.record_to(&script);
+    a.handle(Action::Pause);
+    while a.engine().time_s() < 10.0 - 1e-9 {
+        a.handle(Action::Step);
+    }
+    a.handle(Action::AmbientUp);
+    a.handle(Action::Mode);
+    for _ in 0..150 {
+        a.handle(Action::Step);
+    }
+    a.close().unwrap();
+    let opts = cabin::run::RunOptions {
+        cycle: "lap".into(),
+        script: Some(script.clone()),
+        out: Some(replay_csv.clone()),
+        sets: vec![crate::common::TUI_DT_SET.to_string(), weather.to_string()],
+        rate_hz: 1.0,
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    cabin::play::run(&opts, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    let live = std::fs::read_to_string(&live_csv).unwrap();
+    assert!(live.lines().count() > 20, "{live}");
+    assert!(
+        live == std::fs::read_to_string(&replay_csv).unwrap(),
+        "live and replayed traces differ"
+    );
+}
+
 /// The end-of-cycle summary has the numbers `play --summary` gives for the same run.
 #[test]
 fn end_summary_equals_play() {
@@ -309,10 +354,6 @@ fn a_recording_started_mid_session_replays_the_session() {
     );
 }
 
-/// A restart and a new cycle keep every run's trace: the first run's rows stay in the
-/// `--out` file (whole, flushed, the same rows `play` gives up to where it was left), each
-/// later run goes to a numbered file beside it (`live-2.csv`, `live-3.csv`), the same bytes
-/// `play` writes for that run, and the status line and the closing note name them.
 /// A session of one run says what its trace holds too (userpass7 #8): a quit leaves it
 /// partial, which only the list says.
 #[test]
@@ -333,6 +374,10 @@ fn a_single_run_session_names_its_trace() {
     );
 }
 
+/// A restart and a new cycle keep every run's trace: the first run's rows stay in the
+/// `--out` file (whole, flushed, the same rows `play` gives up to where it was left), each
+/// later run goes to a numbered file beside it (`live-2.csv`, `live-3.csv`), the same bytes
+/// `play` writes for that run, and the status line and the closing note name them.
 #[test]
 fn restart_and_new_cycle_keep_every_trace() {
     let dir = tmp("tui-restart-trace");

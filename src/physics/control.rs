@@ -190,13 +190,13 @@ pub const FAN_FLOOR_BAND_K: f64 = 2.0;
 pub const DEFROST_RAMP_K: f64 = 5.0;
 
 /// How far before a bound (of the discharge target, or of the integral at ± the bounds'
-/// span) the PI integral stops, K: over this band its rate falls linearly to zero instead of
-/// switching off at the bound. Conditional integration with a hard switch (Åström &
+/// span) the PI integral starts to slow, K: over this band its rate falls linearly to zero
+/// instead of switching off at the bound. Conditional integration with a hard switch (Åström &
 /// Hägglund, *Advanced PID Control*, ISA 2006, §3.5) makes the integral's rate jump where
 /// the target meets its bound; while warming up, the state slides along that bound and the
 /// rate flips at every evaluation, which an error-controlled solver can only follow with
-/// rejected steps (a −7 °C EV UDDS in auto: 103 of 1,791 steps rejected, 38 Jacobians;
-/// with the band 5 and 5). A quarter kelvin of target is below what the controller shows
+/// rejected steps (a −7 °C EV UDDS in auto: 1,688 steps taken, 103 rejected, 38
+/// Jacobians; with the band 1,520, 5 and 5). A quarter kelvin of target is below what the controller shows
 /// (0.1 K) to move: the heater's energy by 0.04 %, the time to comfort by 4 s [eng].
 pub const ANTI_WINDUP_BAND_K: f64 = 0.25;
 
@@ -244,12 +244,12 @@ pub fn discharge_target(p: &ControlParams, s: &Sensed, integral: f64) -> (f64, f
     // sides meet at `e = 0`, where the rate is 0 anyway).
     let span = hi - lo;
     let room = |k: f64| (k / ANTI_WINDUP_BAND_K).clamp(0.0, 1.0);
-    let room = if e > 0.0 {
+    let share = if e > 0.0 {
         room(u - lo).min(room(span - integral))
     } else {
         room(hi - u).min(room(integral + span))
     };
-    (u.clamp(lo, hi), p.ki_per_k_s * e * room)
+    (u.clamp(lo, hi), p.ki_per_k_s * e * share)
 }
 
 /// The automatic controller's commands for a discharge target `tao_c` (the structure of a
@@ -578,7 +578,9 @@ mod tests {
             worst = worst.max((r - last).abs());
             last = r;
         }
-        assert!(worst <= 0.001 / ANTI_WINDUP_BAND_K + 1e-12, "{worst}");
+        // The slope is ki |e| / band (here 0.1 · 10 / 0.25 = 4 per K of integral).
+        let slope = p.ki_per_k_s * 10.0 / ANTI_WINDUP_BAND_K;
+        assert!(worst <= slope * 0.001 + 1e-12, "{worst}");
     }
 
     #[test]

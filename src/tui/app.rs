@@ -854,6 +854,8 @@ impl App {
                 });
             }
         }
+        // The panels at 0 s under the carried settings, not the configuration's.
+        self.live_mut().show_reached();
         self.trace = speed_trace(self.engine().cycle());
         self.events_seen = 0;
         self.history.clear();
@@ -992,8 +994,16 @@ mod tests {
         assert_eq!(a.engine().steps(), per_s);
         a.handle(Action::Step);
         assert_eq!(a.engine().steps(), per_s + 1);
-        // The panels show the instant the header names (userpass7 #1: a step behind).
-        assert_eq!(a.signals().time_s, a.engine().time_s());
+        // The panels show the instant the header names (userpass7 #1: a step behind), and
+        // what the trace's row for it will show: the next step's start.
+        let shown = a.signals();
+        assert_eq!(shown.time_s, a.engine().time_s());
+        // The next step itself (without the panels' evaluation after it): its start, apart
+        // from the store's energy, which is always the model's latest (`Model::out`).
+        a.step_once();
+        let mut start = a.engine().step_signals();
+        start.out.stored_energy_j = shown.out.stored_energy_j;
+        assert_eq!(start, shown);
         a.handle(Action::Pause);
         a.pacer.speed = crate::tui::pacer::SPEEDS.len() - 1;
         while a.summary.is_none() {

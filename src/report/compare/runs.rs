@@ -296,7 +296,10 @@ pub(super) fn write_outputs(dir: &Path, cycle: &str, res: &CompareResult) -> Res
             });
             // What a null means, where the table says it ("never", "not counted").
             if !row.why_none.is_empty() {
-                j["why_none"] = serde_json::json!(row.why_none);
+                let why: Vec<Option<&str>> = row.values.iter().zip(&row.why_none)
+                    .map(|(v, w)| if v.is_finite() { None } else { *w })
+                    .collect();
+                j["why_none"] = serde_json::json!(why);
             }
             j
         }).collect::<Vec<_>>(),

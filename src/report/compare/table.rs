@@ -79,12 +79,15 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
     });
     // Rows no variant has (fuel of an all-EV comparison) say nothing.
     // The times to comfort are kept when no variant has one, saying why each has none: the
-    // cabin never got there, or the climate control could not condition the air.
+    // climate control could not condition the air, the run stopped first (a signal), or
+    // the cabin never got there.
     let why = |r: &VariantResult| {
-        Some(if r.summary.comfort_counted {
-            "never"
-        } else {
+        Some(if !r.summary.comfort_counted {
             "not counted"
+        } else if r.interrupted {
+            "not yet"
+        } else {
+            "never"
         })
     };
     for r in rows
