@@ -744,6 +744,13 @@ impl Engine {
         if !self.model.set_irradiance(dni_w_m2, dhi_w_m2) {
             return;
         }
+        self.peek_reached();
+    }
+
+    /// [`peek`](Self::peek) under the kinematics in force: the last given ones at the end
+    /// of their step, or the cycle's (a display between steps, an FMU's outputs after an
+    /// input changed).
+    pub fn peek_reached(&mut self) {
         match self.given {
             Some((g, t_s, _)) => self.model.peek(&given_kinematics(&g, 1.0, t_s)),
             None => self.peek(),

@@ -806,15 +806,10 @@ impl<'o> Run<'o> {
     /// move: each step evaluates its start afresh, and rows are written from its own.
     pub fn show_reached(&mut self) {
         let e = &self.engine;
-        if self.ended
-            || self.failure.is_some()
-            || e.finished()
-            || e.is_given()
-            || e.error().is_some()
-        {
+        if self.ended || self.failure.is_some() || e.finished() || e.error().is_some() {
             return;
         }
-        self.engine.peek();
+        self.engine.peek_reached();
     }
 
     /// One step (with what falls due at it), for a consumer that watches every step.

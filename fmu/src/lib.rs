@@ -54,9 +54,9 @@ pub struct Instance {
     /// The run, from `fmi3EnterInitializationMode` on.
     run: Option<Run<'static>>,
     signals: Signals,
-    /// The speed at the last communication point and the step since, for the acceleration
-    /// when the importer gives none (m/s, s).
-    last_speed: Option<(f64, f64)>,
+    /// The speed input at the last communication point, where a step without an
+    /// acceleration input starts its ramp, m/s.
+    last_speed: Option<f64>,
 }
 
 fn outputs() -> &'static [Output] {
@@ -128,7 +128,8 @@ impl Instance {
             .filter(|s| !s.is_empty())
             .map(String::from)
             .collect();
-        cabin::run::build_config(&files, &sets).map_err(|e| format!("parameter set/config: {e}"))
+        cabin::run::build_config_in(&files, None, &sets)
+            .map_err(|e| format!("parameter set/config: {e}"))
     }
 
     /// The engine of the run, once it exists.
@@ -150,7 +151,7 @@ impl Instance {
                 self.apply(i, self.inputs[i as usize])?;
             }
         }
-        self.refresh();
+        self.show_now();
         Ok(())
     }
 
@@ -160,11 +161,22 @@ impl Instance {
         }
     }
 
+    /// The state reached evaluated under the settings in force, into the outputs.
+    fn show_now(&mut self) {
+        if let Some(run) = self.run.as_mut() {
+            run.show_reached();
+        }
+        self.refresh();
+    }
+
     /// The kinematics over the next step of `h_s`. With an acceleration input the speed
     /// follows it through the step (from the speed input, never below 0), as on a cycle's
-    /// segment; without one the speed is held and the speed's change over the last
-    /// communication step stands for the acceleration (lagging by that step, but summing
-    /// to the speed's change: the powertrain gives the kinetic energy of the drive).
+    /// segment; without one the speed ramps from the last communication point's input to
+    /// this one's (a first-order hold a step behind), its slope the acceleration, so the
+    /// powertrain's work on the car is its kinetic energy's change to round-off. (Holding
+    /// the speed with the last step's change as its acceleration overstated that work by
+    /// ½ m Δv² a step: +3 % of an ICE's traction fuel, +8 % of an EV's drive energy on UDDS
+    /// at 1 s steps; userpass8 #1.)
     ///
     /// A deceleration that stops the car inside the step stops it there: the step is two
     /// pieces, slowing to rest in `v / |a|`, then standing (its speed 0, no acceleration),
@@ -200,16 +212,14 @@ impl Instance {
     }
 
     fn given(&self, h_s: f64) -> Given {
-        let speed_mps = self.inputs[Input::Speed as usize];
-        let (accel_mps2, speed_end_mps) = if self.set_by_importer[Input::Accel as usize] {
+        let v_in = self.inputs[Input::Speed as usize];
+        let (speed_mps, accel_mps2, speed_end_mps) = if self.set_by_importer[Input::Accel as usize]
+        {
             let a = self.inputs[Input::Accel as usize];
-            (a, (speed_mps + a * h_s).max(0.0))
+            (v_in, a, (v_in + a * h_s).max(0.0))
         } else {
-            let a = match self.last_speed {
-                Some((v0, h)) => (speed_mps - v0) / h,
-                None => 0.0,
-            };
-            (a, speed_mps)
+            let v0 = self.last_speed.unwrap_or(v_in);
+            (v0, (v_in - v0) / h_s, v_in)
         };
         Given {
             speed_mps,
@@ -224,6 +234,9 @@ impl Instance {
     /// exists.
     fn set_input(&mut self, i: Input, v: f64) -> Result<(), String> {
         let (_, name, unit, range, _) = i.info();
+        if self.phase == Phase::Terminated {
+            return Err(format!("input {name}: set in the Terminated state"));
+        }
         if !v.is_finite() {
             return Err(format!("input {name} = {v}: not a finite number"));
         }
@@ -258,10 +271,13 @@ impl Instance {
         }
         if self.run.is_some() {
             self.apply(i, v)?;
-            if matches!(i, Input::Dni | Input::Dhi) {
-                // The sun's loads show the given sky at once (the importer may read them
-                // before the next step).
-                self.refresh();
+            if !matches!(
+                i,
+                Input::Speed | Input::Accel | Input::Grade | Input::Heading
+            ) {
+                // The outputs show the change at once (the importer may read them before the
+                // next step; userpass8 #4): the loads and the HVAC under the new setting.
+                self.show_now();
             }
         }
         self.inputs[i as usize] = v;
@@ -318,7 +334,7 @@ impl Instance {
             ));
         }
         let pieces = self.pieces(h);
-        let speed_mps = pieces[0].1.speed_mps;
+        let speed_mps = self.inputs[Input::Speed as usize];
         let run = self
             .run
             .as_mut()
@@ -336,7 +352,7 @@ impl Instance {
                 break;
             }
         }
-        self.last_speed = Some((speed_mps, h));
+        self.last_speed = Some(speed_mps);
         self.refresh();
         r
     }

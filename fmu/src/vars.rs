@@ -304,7 +304,7 @@ pub fn outputs() -> Vec<Output> {
         "rh_cabin",
         "1",
         Src::Signal(|s| s.rh_cabin),
-        "Cabin air relative humidity, 0..1",
+        "Cabin air relative humidity, 0..1 (over ice below 0 degC, as the saturation pressure: docs/model.md)",
     );
     add(
         "w_cabin_kg_kg",
@@ -328,13 +328,13 @@ pub fn outputs() -> Vec<Output> {
         "rh_vent",
         "1",
         Src::Signal(|s| s.rh_vent),
-        "Relative humidity at the vents, 0..1",
+        "Relative humidity at the vents, 0..1 (over ice below 0 degC)",
     );
     add(
         "t_dew_c",
         "degC",
         Src::Signal(|s| s.t_dew_c),
-        "Cabin air dew point",
+        "Cabin air dew point (a frost point below 0 degC)",
     );
     add(
         "t_mass_c",

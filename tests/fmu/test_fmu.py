@@ -346,3 +346,63 @@ def test_a_missing_value_marker_is_no_irradiance_given(unzipped, md):
         i.fmu.freeInstance()
     assert runs[-999.0] == runs[-1.0] and runs[-1.0][1] > 100.0
 
+
+
+def play_summary(tmp_path, cycle, *sets):
+    """`cabin play` on a cycle: its summary."""
+    out = tmp_path / "play.json"
+    cmd = [BIN, "play", "--cycle", str(cycle), "--summary", str(out), "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, cwd=REPO)
+    import json
+    return json.loads(out.read_text())
+
+
+@pytest.mark.parametrize("powertrain,field", [("ice", "fuel_traction_l"), ("ev", "ev_drive_kwh")])
+def test_speed_alone_gives_the_drives_energy(unzipped, md, tmp_path, powertrain, field):
+    # userpass8 #1: with only the speed given (what simulate_fmu does with a speed column),
+    # the speed held with the last step's change as its acceleration overstated the
+    # powertrain's work by half m dv^2 a step (+3 % ICE traction fuel, +8 % EV drive energy
+    # at 1 s). The speed now ramps from one communication point's value to the next's, a
+    # step behind: the drive's energy is play's on the same cycle.
+    t, v = udds()
+    ref = play_summary(tmp_path, "udds", f"vehicle.powertrain={powertrain}")
+    i = Instance(unzipped, md, "speed-alone", set=f"vehicle.powertrain={powertrain}")
+    i.start()
+    for k in range(int(t[-1])):
+        i.set("speed_mps", float(np.interp(k, t, v)))
+        i.fmu.doStep(currentCommunicationPoint=float(k), communicationStepSize=1.0)
+    got = i.get(field)
+    assert got == pytest.approx(ref[field], rel=1e-3), (got, ref[field])
+    assert abs(i.get("t_cabin_c") - ref["t_cabin_final_c"]) < SOLVER_ACCURACY_K
+    i.fmu.terminate()
+    i.fmu.freeInstance()
+
+
+def test_outputs_show_inputs_set_before_the_first_step(unzipped, md, tmp_path):
+    # userpass8 #4: the sun switched off before initialization showed the configured sun's
+    # 764 W in q_dir_w until the first step; play's first row has none.
+    i = Instance(unzipped, md, "sun-off")
+    i.fmu.setBoolean([i.vr["sun_on"]], [False])
+    i.start()
+    assert i.get("q_dir_w") == 0.0
+    # A setting at a communication point shows at once too: the sun back on.
+    i.fmu.setBoolean([i.vr["sun_on"]], [True])
+    assert i.get("q_dir_w") > 100.0
+    i.fmu.terminate()
+    # userpass8 #6: no input is taken after terminate.
+    with pytest.raises(FMICallException):
+        i.set("speed_mps", 3.0)
+    assert any("Terminated" in m for m in i.log), i.log
+    i.fmu.freeInstance()
+
+
+def test_a_start_date_without_a_weather_file_is_refused_as_play_refuses_it(unzipped, md):
+    # userpass8 #5: `cabin play --set weather.start=07-21T14:00` exits 2; the FMU ran the
+    # defaults.
+    i = Instance(unzipped, md, "start-alone", set="weather.start=07-21T14:00")
+    with pytest.raises(FMICallException):
+        i.start()
+    assert any("needs a weather file" in m for m in i.log), i.log
+    i.fmu.freeInstance()
