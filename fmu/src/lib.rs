@@ -270,14 +270,14 @@ impl Instance {
                 .to_string());
         }
         if self.run.is_some() {
-            self.apply(i, v)?;
-            if !matches!(
-                i,
-                Input::Speed | Input::Accel | Input::Grade | Input::Heading
-            ) {
+            if self.apply(i, v)? {
                 // The outputs show the change at once (the importer may read them before the
-                // next step; userpass8 #4): the loads and the HVAC under the new setting.
+                // next step; userpass8 #4): the loads and the HVAC under the new setting. Only
+                // on a change: an importer writing every input at every step costs no more.
                 self.show_now();
+            } else if matches!(i, Input::Dni | Input::Dhi) {
+                // `set_irradiance` evaluated the state under them when they changed.
+                self.refresh();
             }
         }
         self.inputs[i as usize] = v;
@@ -285,13 +285,14 @@ impl Instance {
         Ok(())
     }
 
-    /// An input as a setting of the run (the kinematic ones are read at each step).
-    fn apply(&mut self, i: Input, v: f64) -> Result<(), String> {
+    /// An input as a setting of the run (the kinematic ones are read at each step). Returns
+    /// whether a setting changed (not the irradiances: `set_irradiance` shows its own).
+    fn apply(&mut self, i: Input, v: f64) -> Result<bool, String> {
         let Some(run) = self.run.as_mut() else {
-            return Ok(());
+            return Ok(false);
         };
         let setting = match i {
-            Input::Speed | Input::Accel | Input::Grade | Input::Heading => return Ok(()),
+            Input::Speed | Input::Accel | Input::Grade | Input::Heading => return Ok(false),
             Input::Dni | Input::Dhi => {
                 // Negative: not given (the config's sun).
                 let given = |j: Input| {
@@ -300,7 +301,7 @@ impl Instance {
                 };
                 let (dni, dhi) = (given(Input::Dni), given(Input::Dhi));
                 run.set_irradiance(dni, dhi);
-                return Ok(());
+                return Ok(false);
             }
             Input::AmbientT => Setting::AmbientT(v),
             Input::AmbientRh => Setting::AmbientRh(v),
@@ -318,10 +319,11 @@ impl Instance {
         // Unchanged settings are not applied again (each one re-derives the model's constants
         // and its Jacobian).
         if Setting::current(run.engine().params()).contains(&setting) {
-            return Ok(());
+            return Ok(false);
         }
         run.apply(&setting)
-            .map_err(|e| format!("input {}: {e}", i.info().1))
+            .map_err(|e| format!("input {}: {e}", i.info().1))?;
+        Ok(true)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {

@@ -83,14 +83,14 @@ impl Input {
                 "speed_mps",
                 "m/s",
                 Some((0.0, 100.0)),
-                "Vehicle speed at the communication point (followed through the step by accel_mps2 when that is set, else held)",
+                "Vehicle speed at the communication point (followed through the step by accel_mps2 when that is set; else the step ramps from the last point's speed to this one)",
             ),
             Input::Accel => (
                 Ty::Float64,
                 "accel_mps2",
                 "m/s2",
                 Some((-20.0, 20.0)),
-                "Longitudinal acceleration over the step, positive speeding up (traction power, engine heat); never set: the speed change over the last step",
+                "Longitudinal acceleration over the step, positive speeding up (traction power, engine heat); never set: the slope of the speed's ramp from the last point's speed",
             ),
             Input::Grade => (
                 Ty::Float64,

@@ -387,9 +387,19 @@ def test_outputs_show_inputs_set_before_the_first_step(unzipped, md, tmp_path):
     i.fmu.setBoolean([i.vr["sun_on"]], [False])
     i.start()
     assert i.get("q_dir_w") == 0.0
-    # A setting at a communication point shows at once too: the sun back on.
+    # A setting at a communication point shows at once too: the sun back on, at 0 s and
+    # after steps the importer drove (review32 F4).
     i.fmu.setBoolean([i.vr["sun_on"]], [True])
     assert i.get("q_dir_w") > 100.0
+    for k in range(5):
+        i.set("speed_mps", 5.0)
+        i.fmu.doStep(currentCommunicationPoint=float(k), communicationStepSize=1.0)
+    lit = i.get("q_dir_w")
+    assert lit > 100.0
+    # Off: what the glass lets in and the skins absorb goes at once; the walls still give
+    # up the little of the beam's heat they stored in five seconds.
+    i.fmu.setBoolean([i.vr["sun_on"]], [False])
+    assert 0.0 <= i.get("q_dir_w") < 0.01 * lit, (i.get("q_dir_w"), lit)
     i.fmu.terminate()
     # userpass8 #6: no input is taken after terminate.
     with pytest.raises(FMICallException):
