@@ -198,16 +198,7 @@ fn a_key_at_a_weather_update_replays_as_live() {
         a.handle(Action::Step);
     }
     a.close().unwrap();
-    let opts = cabin::run::RunOptions {
-        cycle: "lap".into(),
-        script: Some(script.clone()),
-        out: Some(replay_csv.clone()),
-        sets: vec![crate::common::TUI_DT_SET.to_string(), weather.to_string()],
-        rate_hz: 1.0,
-        cycles_dir: PathBuf::from("cycles"),
-        ..Default::default()
-    };
-    cabin::play::run(&opts, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    crate::common::replay_with(&script, &replay_csv, 1.0, &[weather]);
     let live = std::fs::read_to_string(&live_csv).unwrap();
     assert!(live.lines().count() > 20, "{live}");
     assert!(

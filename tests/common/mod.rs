@@ -160,11 +160,19 @@ pub fn session_files(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
 /// `play --script SCRIPT --out OUT --rate RATE_HZ` on the lap with the defaults (how a
 /// recorded session is replayed headless).
 pub fn replay(script: &Path, out: &Path, rate_hz: f64) {
+    replay_with(script, out, rate_hz, &[]);
+}
+
+/// [`replay`] with `--set`s of its own after the workbench's step (a weather file, say).
+pub fn replay_with(script: &Path, out: &Path, rate_hz: f64, sets: &[&str]) {
     let opts = cabin::run::RunOptions {
         cycle: "lap".into(),
         script: Some(script.to_path_buf()),
         out: Some(out.to_path_buf()),
-        sets: vec![TUI_DT_SET.to_string()],
+        sets: std::iter::once(TUI_DT_SET)
+            .chain(sets.iter().copied())
+            .map(String::from)
+            .collect(),
         rate_hz,
         cycles_dir: PathBuf::from("cycles"),
         ..Default::default()

@@ -4,6 +4,7 @@ Run by .ci/fmu_python.sh with CABIN_FMU (the bundled cabin.fmu) and CABIN_BIN (t
 binary, for `cabin play` as the reference) in the environment.
 """
 
+import json
 import math
 import os
 import subprocess
@@ -35,14 +36,25 @@ def udds():
     return c["time_s"], c["speed_mps"]
 
 
-def play(tmp_path, cycle, *sets):
-    """`cabin play` on a cycle: the trace as a structured array."""
-    out = tmp_path / "play.csv"
-    cmd = [BIN, "play", "--cycle", str(cycle), "--out", str(out), "--quiet"]
+def run_play(tmp_path, cycle, option, name, sets):
+    """`cabin play` on a cycle with one output (`--out` or `--summary`): its path."""
+    out = tmp_path / name
+    cmd = [BIN, "play", "--cycle", str(cycle), option, str(out), "--quiet"]
     for s in sets:
         cmd += ["--set", s]
     subprocess.run(cmd, check=True, cwd=REPO)
+    return out
+
+
+def play(tmp_path, cycle, *sets):
+    """`cabin play` on a cycle: the trace as a structured array."""
+    out = run_play(tmp_path, cycle, "--out", "play.csv", sets)
     return np.genfromtxt(out, delimiter=",", names=True)
+
+
+def play_summary(tmp_path, cycle, *sets):
+    """`cabin play` on a cycle: its summary."""
+    return json.loads(run_play(tmp_path, cycle, "--summary", "play.json", sets).read_text())
 
 
 def inputs(t, v, a):
@@ -346,17 +358,6 @@ def test_a_missing_value_marker_is_no_irradiance_given(unzipped, md):
         i.fmu.freeInstance()
     assert runs[-999.0] == runs[-1.0] and runs[-1.0][1] > 100.0
 
-
-
-def play_summary(tmp_path, cycle, *sets):
-    """`cabin play` on a cycle: its summary."""
-    out = tmp_path / "play.json"
-    cmd = [BIN, "play", "--cycle", str(cycle), "--summary", str(out), "--quiet"]
-    for s in sets:
-        cmd += ["--set", s]
-    subprocess.run(cmd, check=True, cwd=REPO)
-    import json
-    return json.loads(out.read_text())
 
 
 @pytest.mark.parametrize("powertrain,field", [("ice", "fuel_traction_l"), ("ev", "ev_drive_kwh")])
