@@ -798,8 +798,8 @@ impl<'o> Run<'o> {
     }
 
     /// Evaluate the state reached, for a display between steps (the workbench's panels,
-    /// between frames and while paused; an FMU's outputs after an input), so that `signals()` shows the instant `time_s()`
-    /// names instead of the last step's start. Nothing is taken that the step starting here
+    /// between frames and while paused; an FMU's outputs after an input), so that
+    /// `signals()` shows the instant `time_s()` names instead of the last step's start. Nothing is taken that the step starting here
     /// takes: no weather update and no script event due at this instant (a live setting at
     /// the same instant comes before them, as its replay has it; review31 #1), so at such an
     /// instant the panels show the outside air of the update before. The run's numbers do not

@@ -196,8 +196,9 @@ pub const DEFROST_RAMP_K: f64 = 5.0;
 /// the target meets its bound; while warming up, the state slides along that bound and the
 /// rate flips at every evaluation, which an error-controlled solver can only follow with
 /// rejected steps (a −7 °C EV UDDS in auto: 1,688 steps taken, 103 rejected, 38
-/// Jacobians; with the band 1,520, 5 and 5). A quarter kelvin of target is below what the controller shows
-/// (0.1 K) to move: the heater's energy by 0.04 %, the time to comfort by 4 s [eng].
+/// Jacobians; with the band 1,520, 5 and 5). A quarter kelvin of target is below what the
+/// controller shows (0.1 K) to move: the heater's energy by 0.04 %, the time to comfort by
+/// 4 s [eng].
 pub const ANTI_WINDUP_BAND_K: f64 = 0.25;
 
 /// What the controller senses: the sensors of a production automatic climate control.
@@ -222,8 +223,9 @@ pub struct Sensed {
 
 /// The target discharge temperature TAO, °C, and the rate of the PI integral, K/s: the
 /// set-point, an ambient feed-forward and a PI on the cabin error, bounded, with
-/// conditional-integration anti-windup (softened over [`ANTI_WINDUP_BAND_K`]). The controller is continuous (its integral is a
-/// state the solver integrates like any other), so its answer does not depend on a step:
+/// conditional-integration anti-windup (softened over [`ANTI_WINDUP_BAND_K`]). The
+/// controller is continuous (its integral is a state the solver integrates like any
+/// other), so its answer does not depend on a step:
 /// a production ECU samples at 10–100 Hz, far faster than the cabin's 16 s (docs/model.md,
 /// "Solver").
 pub fn discharge_target(p: &ControlParams, s: &Sensed, integral: f64) -> (f64, f64) {
