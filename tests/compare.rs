@@ -652,3 +652,47 @@ fn a_variant_with_the_climate_control_off_has_no_time_to_comfort_counted() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A variant stopped by a signal before its cabin got there is not said to "never" get there
+/// (the part that ran cannot show that): the verdict says where its run stopped, as the
+/// table's "not yet" does (session 21's note left the sentences saying "never").
+#[test]
+fn an_interrupted_variant_is_not_said_never_to_reach_comfort() {
+    let o = CompareOptions {
+        cycle: "park:300".into(),
+        sets: vec![
+            "ambient.t_c=42".into(),
+            "vehicle.powertrain=ev".into(),
+            "control.mode=auto".into(),
+        ],
+        variants: vec![
+            Variant::parse("A", "control.setpoint_c=22").unwrap(),
+            Variant::parse("B", "control.setpoint_c=20").unwrap(),
+        ],
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    let mut res = compare::run(&o).unwrap();
+    // An EV parked 300 s at 42 °C: neither operative temperature gets within 1 K.
+    assert!(
+        res.results
+            .iter()
+            .all(|r| r.summary.time_to_comfort_s.is_none())
+    );
+    let whole = compare::verdict(&res).join("\n");
+    assert!(
+        whole.contains("comes within 1 K of the set-point in neither."),
+        "{whole}"
+    );
+    // The same numbers, A's run marked as stopped at its last step.
+    res.results[0].interrupted = true;
+    let cut = compare::verdict(&res).join("\n");
+    assert!(
+        cut.contains(
+            "never comes within 1 K of the set-point in B; it does not come within 1 K of \
+             the set-point in A before its run stopped at 300 s."
+        ),
+        "{cut}"
+    );
+    assert!(!cut.contains("in neither"), "{cut}");
+}

@@ -335,6 +335,22 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     let uncounted = |s: &Summary| !s.comfort_counted;
     let why = crate::output::summary::not_counted_why;
     let op = "The operative temperature (air and the walls' radiation)";
+    // A counted variant without a time either never got there or was stopped first (a
+    // signal): "never" would claim what the part that ran cannot show.
+    let not_within = |r: &VariantResult| {
+        if r.interrupted {
+            format!(
+                "does not come within 1 K of the set-point in {} before its run stopped at \
+                 {:.0} s",
+                r.variant.name, r.summary.duration_s
+            )
+        } else {
+            format!(
+                "never comes within 1 K of the set-point in {}",
+                r.variant.name
+            )
+        }
+    };
     let _ = match (sb.time_to_comfort_s, sa.time_to_comfort_s) {
         _ if uncounted(sb) && uncounted(sa) => write!(
             p,
@@ -343,18 +359,21 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         ),
         (None, None) if uncounted(sb) || uncounted(sa) => {
             let (on, o, so) = if uncounted(sb) {
-                (an, bn, sb)
+                (a, bn, sb)
             } else {
-                (bn, an, sa)
+                (b, an, sa)
             };
             write!(
                 p,
-                "\n{op} never comes within 1 K of the set-point in {on}; in {o} the time to \
-                 comfort is not counted ({}).",
+                "\n{op} {}; in {o} the time to comfort is not counted ({}).",
+                not_within(on),
                 why(so)
             )
         }
-        (None, None) => write!(p, "\n{op} comes within 1 K of the set-point in neither."),
+        (None, None) if !a.interrupted && !b.interrupted => {
+            write!(p, "\n{op} comes within 1 K of the set-point in neither.")
+        }
+        (None, None) => write!(p, "\n{op} {}; it {}.", not_within(b), not_within(a)),
         (Some(tb), Some(ta)) => write!(
             p,
             "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}, {ta:.0} s in {an}."
@@ -367,7 +386,8 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         ),
         (Some(tb), None) => write!(
             p,
-            "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}, never in {an}."
+            "\n{op} comes within 1 K of the set-point after {tb:.0} s in {bn}; it {}.",
+            not_within(a)
         ),
         (None, Some(ta)) if uncounted(sb) => write!(
             p,
@@ -377,7 +397,8 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         ),
         (None, Some(ta)) => write!(
             p,
-            "\n{op} never comes within 1 K of the set-point in {bn}; in {an} after {ta:.0} s."
+            "\n{op} {}; in {an} it does after {ta:.0} s.",
+            not_within(b)
         ),
     };
     p
