@@ -184,6 +184,13 @@ pub const BLOWER_RAMP_K: f64 = 10.0;
 /// [full-auto air conditioner]") [eng: the span].
 pub const FAN_FLOOR_BAND_K: f64 = 2.0;
 
+/// The spans over which the automatic mode's dehumidifying comes in past its thresholds
+/// (the cabin dew point `fog_margin_k` below the glass, the RH `rh_max`): K of dew point and
+/// a fraction of RH. Ramps, not switches, like the blower's [eng: the spans, small beside
+/// the margin of 3 K and the RH band of production humidity control].
+pub const DEHUMIDIFY_RAMP_K: f64 = 0.5;
+pub const DEHUMIDIFY_RAMP_RH: f64 = 0.02;
+
 /// The span of discharge target above the cabin over which the automatic mode doors go from
 /// the face vents to floor mode with its defroster bleed (`hvac.defrost_share`), K: a ramp,
 /// not a switch, like the blower's [eng].
@@ -280,15 +287,24 @@ pub fn auto_commands(p: &ControlParams, h: &HvacParams, s: &Sensed, tao_c: f64) 
         share = share.max(at_floor.clamp(0.0, 1.0));
     }
     let mut fan = p.fan_min_kg_s + (p.fan_max_kg_s - p.fan_min_kg_s) * share;
-    let fogging = s.t_dew_cabin_c > s.t_glass_c - p.fog_margin_k;
-    let dehumidify = fogging || s.rh_cabin > p.rh_max;
+    // Dehumidifying: from a dew point within `fog_margin_k` of the glass or an RH above
+    // `rh_max`, as before, and in full DEHUMIDIFY_RAMP_K and DEHUMIDIFY_RAMP_RH past them: a
+    // switch there held the cabin on the threshold, its coil target and reheat jumping at
+    // every evaluation (a humid 30 °C day in auto, an EV: 29,962 steps for UDDS, 35,795
+    // rejected; session 22).
+    let fog_share =
+        ((s.t_dew_cabin_c - (s.t_glass_c - p.fog_margin_k)) / DEHUMIDIFY_RAMP_K).clamp(0.0, 1.0);
+    let rh_share = ((s.rh_cabin - p.rh_max) / DEHUMIDIFY_RAMP_RH).clamp(0.0, 1.0);
+    let dry_share = fog_share.max(rh_share);
+    let dehumidify = dry_share > 0.0;
     let ac = h.ac && s.t_amb_c > p.ac_lockout_c && (cool || dehumidify);
     // Evaporator target: the discharge target itself (no cooling below it), lower when
-    // dehumidifying, never below the refrigerant's own limit.
+    // dehumidifying (as far as the share says: at its start the coil is at the intake's
+    // temperature and takes nothing), never below the refrigerant's own limit.
     let mut t_evap = if cool { tao_c } else { s.t_intake_c };
     if dehumidify {
         let dry = (s.t_glass_c - p.fog_margin_k).min(s.t_dew_cabin_c - p.fog_margin_k);
-        t_evap = t_evap.min(dry);
+        t_evap += dry_share * (t_evap.min(dry) - t_evap);
     }
     let t_evap = t_evap.max(h.t_evap_c);
     // The blend door: the share through the core that mixes the coil's outlet up to the
@@ -373,15 +389,20 @@ fn auto_recirc_frac(p: &ControlParams, h: &HvacParams, s: &Sensed, cool: bool, t
         }
         RecircRule::DryBulb => {}
     }
-    if cool {
-        return 0.0;
-    }
     let cold = p.auto_recirc_below_k >= 0.0 && s.t_amb_c < p.setpoint_c - p.auto_recirc_below_k;
     if !cold {
         return 0.0;
     }
+    // A cabin to be cooled on a cold day takes fresh air, which cools it for nothing (the
+    // economizer's rule, as above). Judged against the cabin air, not against the intake
+    // the flap itself mixes, and over a ramp, not a switch: judged against the intake (the
+    // compressor's `cool`), fresh air ended the cooling that recirculation had asked for and
+    // recirculating started it again, the command flipping with the flap's own position
+    // (a 10 °C day in auto at 22 °C: 71,368 steps for UDDS, 43,917 rejected; userpass10).
+    let free_cooling =
+        ((s.t_cabin_c - p.cool_deadband_k - tao_c) / RECIRC_COOL_RAMP_K).clamp(0.0, 1.0);
     let slack_k = s.t_glass_c - p.fog_margin_k - s.t_dew_cabin_c;
-    h.recirc_fraction * (slack_k / p.cold_recirc_band_k).clamp(0.0, 1.0)
+    h.recirc_fraction * (slack_k / p.cold_recirc_band_k).clamp(0.0, 1.0) * (1.0 - free_cooling)
 }
 
 /// The enthalpy excess of outside over cabin air over which the flap goes from fresh air to
