@@ -297,8 +297,14 @@ fn event_loop(
                     if k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL) {
                         return Ok(Ended::Quit);
                     }
-                    if let Some(a) = keys.action(k) {
-                        app.handle(a);
+                    match keys.action(k) {
+                        Some(a) => app.handle(a),
+                        // The help popup says any key closes it: an unbound one too.
+                        None if app.help => {
+                            app.help = false;
+                            app.dirty = true;
+                        }
+                        None => {}
                     }
                 }
                 // Not `terminal.clear()` here: it asks the terminal for the cursor's position,

@@ -10,6 +10,16 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Paragraph};
 
+/// The distance from which the HVAC's fuel is shown per 100 km and an EV's range penalty
+/// as a share, m: before it, a few millilitres over a few metres read as hundreds of
+/// L/100 km.
+const MIN_PER_KM_M: f64 = 500.0;
+
+/// `v`, or 0 when it rounds to zero watts: "-0" is no value (userpass10 #8).
+fn unsigned_zero(v: f64) -> f64 {
+    if v.abs() < 0.5 { 0.0 } else { v }
+}
+
 /// The nine loads as signed bars around a centre line, with their sum and h_out.
 pub fn loads(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let o = app.signals().out;
@@ -45,7 +55,7 @@ pub fn loads(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
         let st = if v < 0.0 { th.cools() } else { th.heats() };
         lines.push(Line::from(vec![
             Span::raw(format!("{name:<11}")),
-            Span::styled(format!("{v:>7.0} "), st),
+            Span::styled(format!("{:>7.0} ", unsigned_zero(v)), st),
             Span::styled(left, th.cools()),
             Span::styled("│", th.dim()),
             Span::styled(right, th.heats()),
@@ -53,7 +63,10 @@ pub fn loads(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
     }
     lines.push(Line::from(vec![
         Span::styled(format!("{:<6}", Load::Tot.info().label), th.title()),
-        Span::styled(format!("{:>7.0} W", o.flows.loads[Load::Tot]), th.title()),
+        Span::styled(
+            format!("{:>7.0} W", unsigned_zero(o.flows.loads[Load::Tot])),
+            th.title(),
+        ),
         Span::styled(format!(" · h_out {:.0} W/m²K", o.h_out_w_m2k), th.dim()),
     ]));
     let title = Line::from(vec![
@@ -144,7 +157,7 @@ fn control_row(
             let set = cfg.hvac.fan_kg_s;
             let v = match ignored {
                 Some("auto") => format!("auto {:.3} kg/s", o.fan_kg_s),
-                Some(w) => format!("{set:.3} ({w})"),
+                Some(w) => format!("{set:.3} kg/s, {w}"),
                 None if (o.fan_kg_s - set).abs() > 5e-4 => {
                     format!("{set:.3} → {:.3} kg/s", o.fan_kg_s)
                 }
@@ -226,17 +239,28 @@ pub fn energy(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
             s.ev_hvac_kwh,
             s.ev_range_penalty_pct,
         ) {
-            (Some(l), Some(l100), _, _) => Line::from(format!(
+            // Per distance once there is some: over the first metres 4.5 mL read as
+            // 673 L/100 km (userpass10 #2).
+            (Some(l), Some(l100), _, _) if s.distance_m >= MIN_PER_KM_M => Line::from(format!(
                 " HVAC fuel {:.1} mL · {:.2} L/100 km",
                 l * 1e3,
                 l100
             )),
+            (Some(l), Some(_), _, _) => Line::from(format!(
+                " HVAC fuel {:.1} mL ({:.0} m driven)",
+                l * 1e3,
+                s.distance_m
+            )),
             (Some(l), None, _, _) => {
                 Line::from(format!(" HVAC fuel {:.1} mL (no distance driven)", l * 1e3))
             }
-            (_, _, Some(kwh), Some(p)) => {
+            (_, _, Some(kwh), Some(p)) if s.distance_m >= MIN_PER_KM_M => {
                 Line::from(format!(" HVAC battery {kwh:.3} kWh · range −{p:.1} %"))
             }
+            (_, _, Some(kwh), Some(_)) => Line::from(format!(
+                " HVAC battery {kwh:.3} kWh ({:.0} m driven)",
+                s.distance_m
+            )),
             // Short enough for the panel at 80 columns (42 inside).
             (_, _, Some(kwh), None) if s.distance_m > 0.0 => {
                 Line::from(format!(" HVAC battery {kwh:.3} kWh (net regen)"))
