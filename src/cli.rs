@@ -31,7 +31,8 @@ pub mod set_help {
     pub const PROCEDURE: &str = "Override one key for both runs, e.g. `--set \
         vehicle.powertrain=ev`; repeatable; applied after the procedure's test-cell climate, \
         its warm engine and 22 °C set-point, and the --config files. control.mode stays the \
-        procedure's (off through the soak, then auto or off). `cabin keys` lists every key";
+        procedure's (off through the soak, then auto in both runs, the AC-off one with the \
+        compressor off). `cabin keys` lists every key";
 }
 
 /// One settable key.

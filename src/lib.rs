@@ -9,6 +9,7 @@ pub mod cmd;
 pub mod config;
 pub mod cycle;
 pub mod engine;
+pub mod inert;
 pub mod mirror;
 pub mod output;
 pub mod physics;

@@ -207,6 +207,12 @@ pub fn run_procedure_in(
         format!("unknown procedure `{name}` (one of {})", names.join(", "))
     })?;
     let cfg = config(p, files, sets)?;
+    // The soak runs off, the drive auto: a key neither reads changes nothing.
+    use crate::physics::control::ControlMode;
+    let flagged = sets.iter().map(|s| ("--set", s.as_str()));
+    for w in crate::inert::warnings(&[ControlMode::Off, ControlMode::Auto], flagged) {
+        crate::output::stdio::warn(&w);
+    }
     let spec = format!("park:{}+{}", p.soak_s, p.drive);
     let (on, t_soak) = run(&cfg, &spec, p.soak_s, true, cycles_dir)?;
     let (off, _) = run(&cfg, &spec, p.soak_s, false, cycles_dir)?;
@@ -228,7 +234,7 @@ pub fn run_procedure_in(
         climate: p.climate.into(),
         t_amb_c: cfg.model.ambient.t_c,
         rh_amb: cfg.model.ambient.rh,
-        sun: sun_text(&cfg),
+        sun: crate::output::summary::sun_text(&cfg),
         setpoint_c: cfg.model.control.setpoint_c,
         soak_s: p.soak_s,
         overrides: files
@@ -253,18 +259,6 @@ pub fn run_procedure_in(
         r.ac_penalty_pct = 100.0 * (1.0 - e_off / e_on);
     }
     Ok(r)
-}
-
-/// The sun a run had, in words.
-fn sun_text(cfg: &Config) -> String {
-    let sun = &cfg.model.sun;
-    if !sun.enabled {
-        "no sun".into()
-    } else if sun.model == crate::physics::sun::SunModel::Fixed {
-        format!("sun {:.0} W/m² from overhead", sun.fixed_w_m2)
-    } else {
-        format!("clear-sky sun at {:.1} h", sun.clock_time_h)
-    }
 }
 
 /// The report as a table.

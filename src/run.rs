@@ -400,6 +400,19 @@ impl Plan {
             }
             None => script::Run::default(),
         };
+        // A `--set` of a key no mode of the run reads (the script may switch modes).
+        let mut modes = vec![cfg.model.control.mode];
+        for e in &script.events {
+            if let crate::settings::Setting::Mode(m) = e.setting
+                && !modes.contains(&m)
+            {
+                modes.push(m);
+            }
+        }
+        let sets = opts.sets.iter().map(|s| ("--set", s.as_str()));
+        for w in crate::inert::warnings(&modes, sets) {
+            crate::output::stdio::warn(&w);
+        }
         if let Some(e) = script.events.iter().find(|e| e.time_s > cycle.duration_s()) {
             crate::output::stdio::warn(&format!(
                 "warning: {script_name}: line {}: this change (time_s = {}) is after the cycle's end \
@@ -485,6 +498,8 @@ pub struct Finished {
     pub rows: u64,
     /// The notes not yet taken ([`Run::take_notes`]) of a run that does not speak.
     pub notes: Vec<String>,
+    /// The run's air and sun in words (`output::summary::conditions`), for its table.
+    pub conditions: String,
 }
 
 /// Where a run stands after [`Run::run_until`].
@@ -531,6 +546,7 @@ pub struct Run<'o> {
     notes: Vec<String>,
     /// [`end`](Run::end) has run: the last row, the flush and the mirror's end are done.
     ended: bool,
+    conditions: String,
     ended_summary: Option<Summary>,
     start: Instant,
     interrupted: bool,
@@ -565,6 +581,7 @@ impl<'o> Run<'o> {
         } else {
             RowClock::new(plan.rate_hz, dt)
         };
+        let conditions = crate::output::summary::conditions(&plan.cfg);
         let engine = Engine::new(plan.cfg, plan.cycle)?;
         // Opened now, written at the end: a missing directory or a read-only file fails here.
         let summary_file = match &plan.summary {
@@ -608,6 +625,7 @@ impl<'o> Run<'o> {
             trace_error_stops: plan.trace_error_stops,
             notes: Vec::new(),
             ended: false,
+            conditions,
             ended_summary: None,
             start: Instant::now(),
             interrupted: false,
@@ -1091,6 +1109,7 @@ impl<'o> Run<'o> {
             interrupted,
             rows,
             notes: self.notes,
+            conditions: self.conditions,
         })
     }
 

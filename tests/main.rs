@@ -13,6 +13,7 @@ mod fuzz_seeds;
 mod golden;
 mod hardening;
 mod hvac;
+mod inert;
 mod keys;
 mod physics;
 mod procedure;

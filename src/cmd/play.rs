@@ -87,7 +87,10 @@ pub fn run(a: PlayArgs) -> Result<ExitCode, Fail> {
             ));
         }
         if !a.quiet {
-            out(&crate::output::summary::table(&r.summary))?;
+            out(&crate::output::summary::table_in(
+                &r.summary,
+                Some(&r.conditions),
+            ))?;
         }
         if r.interrupted {
             return Ok(ExitCode::from(stop.exit_code()));

@@ -420,8 +420,8 @@ fn push_row(
                         "the speed changes from {} to {} m/s in {} s: {} m/s², past the 6 g \
                          no car reaches; are the times in seconds and the speeds in the \
                          header's unit?",
-                        shown(lv),
-                        shown(vi),
+                        crate::check::rounded(lv),
+                        crate::check::rounded(vi),
                         crate::check::rounded(ti - last),
                         crate::check::rounded(a)
                     ),

@@ -1,5 +1,6 @@
 //! The run summary as JSON and as a readable table.
 
+use crate::config::Config;
 use crate::engine::Summary;
 use crate::physics::load::Load;
 use serde::Serialize;
@@ -55,14 +56,60 @@ pub fn not_counted_why(s: &Summary) -> &'static str {
     }
 }
 
+/// The sun a run has, in words ("clear-sky sun at 14.0 h on day 202, 33.4° N").
+pub fn sun_text(cfg: &Config) -> String {
+    let sun = &cfg.model.sun;
+    if !sun.enabled {
+        "no sun".into()
+    } else if sun.model == crate::physics::sun::SunModel::Fixed {
+        format!("sun {:.0} W/m² from overhead", sun.fixed_w_m2)
+    } else {
+        format!(
+            "clear-sky sun from {:.1} h on day {}, {:.1}° {}{}",
+            sun.clock_time_h,
+            sun.day_of_year,
+            sun.latitude_deg.abs(),
+            if sun.latitude_deg >= 0.0 { "N" } else { "S" },
+            if sun.shaded { ", parked in shade" } else { "" }
+        )
+    }
+}
+
+/// What a run's air and sun are, in one line: setting only `ambient.t_c` keeps the
+/// default climate's sun (a July afternoon in Phoenix), which moves the answer by as much as
+/// the air does (userpass9 #5: a -7 °C EV's range penalty 27 % with it, 36 % without).
+pub fn conditions(cfg: &Config) -> String {
+    if !cfg.weather.file.is_empty() {
+        return format!(
+            "weather file {} from {} (air and sun from the file)",
+            cfg.weather.file, cfg.weather.start
+        );
+    }
+    let a = &cfg.model.ambient;
+    format!(
+        "air {:.1} °C, {:.0} % RH; {}",
+        a.t_c,
+        100.0 * a.rh,
+        sun_text(cfg)
+    )
+}
+
 /// A table for the terminal.
 pub fn table(s: &Summary) -> String {
+    table_in(s, None)
+}
+
+/// [`table`] with the run's [`conditions`] under its heading.
+pub fn table_in(s: &Summary, conditions: Option<&str>) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
         "cycle {}  ({} · {} control · h_out {})",
         s.cycle, s.powertrain, s.control_mode, s.convection_model
     );
+    if let Some(c) = conditions {
+        let _ = writeln!(o, "  {c}");
+    }
     let _ = writeln!(
         o,
         "  {:.0} s, {:.2} km, {} steps of {} s, {:.3} s wall ({:.0}× real time)",
@@ -155,6 +202,18 @@ pub fn table(s: &Summary) -> String {
             None => " (no distance driven)".to_string(),
         };
         let _ = writeln!(o, "fuel for hvac: {g:.1} g = {l:.3} L{per_km}");
+    }
+    // The drive's own fuel beside it: the HVAC's share is not the AC's fuel penalty, which
+    // compares a run with the AC off (userpass9 #3: only the HVAC's fuel was shown).
+    if let (Some(l), Some(pct)) = (s.fuel_traction_l, s.fuel_hvac_pct) {
+        let per_km = match s.fuel_traction_l_per_100km {
+            Some(l100) => format!(" = {l100:.2} L/100 km"),
+            None => String::new(),
+        };
+        let _ = writeln!(
+            o,
+            "fuel for traction: {l:.3} L{per_km}; hvac {pct:.1} % of it (not the AC penalty)"
+        );
     }
     if let (Some(h), Some(d)) = (s.ev_hvac_kwh, s.ev_drive_kwh) {
         let penalty = match s.ev_range_penalty_pct {

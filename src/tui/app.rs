@@ -52,16 +52,23 @@ pub const CONTROLS: [Control; 7] = [
 /// the fresh-air intake). Auto mode still takes the AC switch (it allows the compressor) and
 /// recirculation (it asks for it). A test holds this against
 /// the model: changing an ignored control leaves the run unchanged.
+/// The table is the one the command line warns from (`crate::inert`).
 pub fn ignored_by(mode: ControlMode, c: Control) -> Option<&'static str> {
     use Control::*;
-    match (mode, c) {
-        (_, AmbientT | AmbientRh) => None,
-        (ControlMode::Manual, Setpoint) => Some("unused"),
-        (ControlMode::Auto, Fan | Heat) => Some("auto"),
-        (ControlMode::Ideal, Heat | Ac) => Some("unused"),
-        (ControlMode::Off, Fan | Heat | Ac | Setpoint) => Some("unused"),
-        _ => None,
-    }
+    let key = match c {
+        AmbientT | AmbientRh => return None,
+        Fan => "hvac.fan_kg_s",
+        Heat => "hvac.heat",
+        Ac => "hvac.ac",
+        Recirc => "hvac.recirc",
+        Setpoint => "control.setpoint_c",
+    };
+    crate::inert::why(mode, key)?;
+    Some(if mode == ControlMode::Auto {
+        "auto"
+    } else {
+        "unused"
+    })
 }
 
 /// One sample of the charts' history.

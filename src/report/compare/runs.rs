@@ -93,6 +93,7 @@ fn variant_configs(opts: &CompareOptions) -> Result<Built, String> {
         Some(name) => crate::run::climate_sets(&opts.configs, &opts.sets, name)?,
         None => Vec::new(),
     };
+    let mut warned: Vec<String> = Vec::new();
     for v in &opts.variants {
         let mut b = ConfigBuilder::new();
         for f in &opts.configs {
@@ -108,11 +109,35 @@ fn variant_configs(opts: &CompareOptions) -> Result<Built, String> {
             }
         }
         let sets = collect_sets(opts, v);
-        for s in &sets {
+        let own = format!("variant {}", v.name);
+        for s in &opts.sets {
             b.set(s).map_err(|e| format!("variant {}: {e}", v.name))?;
         }
-        let cfg = b.build().map_err(|e| format!("variant {}: {e}", v.name))?;
+        // The variant's own keys are named as the variant's (the user wrote `--a` or
+        // `--variant`, not `--set`).
+        for s in &v.sets {
+            b.set_from(s, &own)?;
+        }
+        let named = |e: String| {
+            if e.starts_with(&own) {
+                e
+            } else {
+                format!("{own}: {e}")
+            }
+        };
+        let cfg = b.build().map_err(named)?;
         run::check_start(&cfg, &sets)?;
+        let flagged = opts
+            .sets
+            .iter()
+            .map(|s| ("--set", s.as_str()))
+            .chain(v.sets.iter().map(|s| (own.as_str(), s.as_str())));
+        for w in crate::inert::warnings(&[cfg.model.control.mode], flagged) {
+            if !warned.contains(&w) {
+                crate::output::stdio::warn(&w);
+                warned.push(w);
+            }
+        }
         cfgs.push(cfg);
     }
     for (v, cfg) in opts.variants.iter().zip(&cfgs) {

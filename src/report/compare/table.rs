@@ -65,11 +65,29 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
     });
     row("blower, kJ".into(), &|r| r.summary.e_blower_kj);
     row("condensate, g".into(), &|r| r.summary.condensate_g);
+    // Fogging: when water first condensed on a glass, and what the glass holds at the end
+    // (userpass9 #4: a heat pump against a PTC fogged 5 min sooner, shown nowhere).
+    row("time to fog, s".into(), &|r| {
+        r.summary.time_to_fog_s.unwrap_or(f64::NAN)
+    });
+    row("glass water, g".into(), &|r| r.summary.glass_water_g);
     row("HVAC fuel, L".into(), &|r| {
         r.summary.fuel_hvac_l.unwrap_or(f64::NAN)
     });
     row("HVAC fuel, L/100 km".into(), &|r| {
         r.summary.fuel_hvac_l_per_100km.unwrap_or(f64::NAN)
+    });
+    // The whole drive's fuel: between an AC-on and an AC-off variant its % is the AC's fuel
+    // penalty as `procedure` and `validate` define it (`procedure::ac_fuel_penalty_pct`).
+    row("traction fuel, L/100 km".into(), &|r| {
+        r.summary.fuel_traction_l_per_100km.unwrap_or(f64::NAN)
+    });
+    row("fuel (traction and HVAC), L".into(), &|r| match (
+        r.summary.fuel_traction_l,
+        r.summary.fuel_hvac_l,
+    ) {
+        (Some(t), Some(h)) => t + h,
+        _ => f64::NAN,
     });
     row("EV HVAC energy, kWh".into(), &|r| {
         r.summary.ev_hvac_kwh.unwrap_or(f64::NAN)
@@ -95,6 +113,14 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
         .filter(|r| r.metric.starts_with("time to comfort"))
     {
         r.why_none = results.iter().map(why).collect();
+    }
+    // No fogging is "never" (or "not yet" in a run stopped first), shown only where some
+    // variant fogged: a row of "never"s says nothing.
+    let fog_why = |r: &VariantResult| Some(if r.interrupted { "not yet" } else { "never" });
+    for r in rows.iter_mut().filter(|r| r.metric == "time to fog, s") {
+        if r.values.iter().any(|v| v.is_finite()) {
+            r.why_none = results.iter().map(fog_why).collect();
+        }
     }
     rows.retain(|r| !r.why_none.is_empty() || r.values.iter().any(|v| v.is_finite()));
     rows
@@ -152,7 +178,11 @@ pub(super) fn diff(row: &Row, i: usize) -> (String, String) {
     let unit = unit_of(&row.metric);
     let (a, v) = (row.values[0], row.values[i]);
     let d = v - a;
-    let pct = if unit != "°C" && d.is_finite() && a.abs() > 1e-12 {
+    // Nor has a share in % (RH, recirculation: a relative change of a percentage read as
+    // points), nor a value whose sign flips (a load that turns from heating to cooling:
+    // −220 % says nothing the difference does not).
+    let flips = a * v < 0.0;
+    let pct = if unit != "°C" && unit != "%" && !flips && d.is_finite() && a.abs() > 1e-12 {
         let p = format!("{:+.1}", 100.0 * d / a.abs());
         if p == "+0.0" || p == "-0.0" {
             "0.0".into()

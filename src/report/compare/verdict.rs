@@ -62,7 +62,13 @@ impl Ran {
             || rel_pct(o.fan_kg_s, self.fan_kg_s).is_some_and(|p| p.abs() >= 5.0)
             || (self.recirc_pct - o.recirc_pct).abs() >= 5.0
             || (self.compressor_pct - o.compressor_pct).abs() >= 5.0
-            || (self.t_vent_c - o.t_vent_c).abs() >= 1.0
+            || (self.moves_air() && o.moves_air() && (self.t_vent_c - o.t_vent_c).abs() >= 1.0)
+    }
+
+    /// Whether any air came out of the vents: without, their "temperature" is the duct's,
+    /// which follows the soak and says nothing of what the HVAC did (userpass9 #1).
+    fn moves_air(&self) -> bool {
+        self.fan_kg_s > 1e-6
     }
 
     fn text(&self) -> String {
@@ -243,7 +249,15 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         // manual mode: the coil holds the vents, so it changes the coil's load, and the
         // cabin moves with whatever else differs).
         let hvac_leads = d_hvac.abs() >= d_loads.abs() && (dt.abs() < 0.005 || d_hvac * dt > 0.0);
-        let follows = if hvac_leads {
+        let follows = if hvac_leads && dt.abs() < 0.005 {
+            // Nothing to follow: "follows the HVAC: it ends the same" read oddly (userpass9
+            // #12). In auto the controller is why.
+            if ra.mode == "auto" && rb.mode == "auto" {
+                "the controller holds the cabin air at its set-point in both".to_string()
+            } else {
+                "the changes leave the cabin air where it was".to_string()
+            }
+        } else if hvac_leads {
             "the cabin air follows the HVAC".to_string()
         } else {
             let vents = if (rb.t_vent_c - ra.t_vent_c).abs() < 1.0 {
@@ -283,11 +297,13 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         let _ = write!(
             p,
             "h_out is the film on the walls' and glass's outer side, in series with their \
-             conduction and the inside film, so {} of it changes{amb_text} and sends {} of the \
+             conduction and the inside film, so {} of it changes{amb_text} and sends more of the \
              sun the skins and glass absorb {} (sun {}); the loads' net {}{share}, is all that \
              reaches the cabin{bound}; the cabin air ends {}.",
             signed(h_pct, 0, "%"),
-            if h_pct > 0.0 { "more" } else { "less" },
+            // A stronger film takes more of the absorbed sun back outside; a weaker one
+            // leaves more of it to the cabin (it said "less … into the cabin" beside a
+            // positive sun load, userpass9 #1).
             if h_pct > 0.0 {
                 "back outside"
             } else {

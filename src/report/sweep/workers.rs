@@ -113,9 +113,13 @@ fn prepare(o: &SweepOptions) -> Result<Prepared, String> {
     drop(skip);
     // Every job's config is checked before any runs, and each job's own Rerun file decided.
     let mut reruns = Vec::with_capacity(todo.len());
+    let mut modes = Vec::new();
     for &r in &todo {
         let j = job_at(o, r);
         let cfg = job_config(&builder, &o.sets, &presets, &j)?;
+        if !modes.contains(&cfg.model.control.mode) {
+            modes.push(cfg.model.control.mode);
+        }
         // Start dates without a weather file mean nothing (the sun and air are the config's
         // whatever the date): the rows would differ in their label alone.
         if cfg.weather.file.is_empty() && o.grid.iter().any(|(k, _)| k == "weather.start") {
@@ -136,6 +140,20 @@ fn prepare(o: &SweepOptions) -> Result<Prepared, String> {
             total,
             &crate::mirror::mode::out_folder(o.out.as_deref()),
         )?);
+    }
+    // A key set or swept that no job's mode reads gives identical rows (userpass9 #2).
+    let grid: Vec<String> = o
+        .grid
+        .iter()
+        .map(|(k, vs)| format!("{k}={}", vs.join(",")))
+        .collect();
+    let flagged = o
+        .sets
+        .iter()
+        .map(|s| ("--set", s.as_str()))
+        .chain(grid.iter().map(|s| ("--grid", s.as_str())));
+    for w in crate::inert::warnings(&modes, flagged) {
+        crate::output::stdio::warn(&w);
     }
     // The CSV is opened now (a missing directory fails before any run), for appending.
     let sink = open_sink(&out_csv, resumed.header.clone())?;
