@@ -409,11 +409,6 @@ impl App {
                 }
             }
         }
-        if self.status_at.is_some_and(|t| t.elapsed() >= STATUS_FOR) && self.summary.is_none() {
-            self.status.clear();
-            self.status_at = None;
-            self.dirty = true;
-        }
         // Measured speed from step to step, at least half a second apart (started over on a
         // speed change).
         self.meter.clock += wall;
@@ -544,6 +539,17 @@ impl App {
     fn show_reached(&mut self) {
         if self.summary.is_none() && self.live.is_some() {
             self.live_mut().show_reached();
+        }
+    }
+
+    /// Clear the status line once its message has shown for a few seconds; called every
+    /// pass of the event loop, paused or not (from `tick` alone, a message stayed for the
+    /// whole of a pause, hiding the heat balance's total row it had taken; userpass10 #3).
+    pub fn expire_status(&mut self) {
+        if self.status_at.is_some_and(|t| t.elapsed() >= STATUS_FOR) && self.summary.is_none() {
+            self.status.clear();
+            self.status_at = None;
+            self.dirty = true;
         }
     }
 
@@ -947,6 +953,21 @@ mod tests {
     fn app() -> App {
         let c = cycle::load("lap", Path::new(".")).unwrap();
         App::new(Config::default(), c, Path::new("cycles")).unwrap()
+    }
+
+    /// A message leaves the status line after its few seconds while paused too, and not
+    /// before them.
+    #[test]
+    fn a_status_message_expires_while_paused() {
+        let mut a = app();
+        a.handle(Action::Pause);
+        assert!(a.pacer.paused);
+        a.say("recording to x.toml");
+        a.expire_status();
+        assert_eq!(a.status, "recording to x.toml");
+        a.status_at = Some(Instant::now() - STATUS_FOR);
+        a.expire_status();
+        assert!(a.status.is_empty());
     }
 
     #[test]

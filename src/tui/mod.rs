@@ -321,6 +321,7 @@ fn event_loop(
         if app.quit || stop.load(Ordering::Relaxed) {
             return Ok(Ended::Quit);
         }
+        app.expire_status();
         let now = Instant::now();
         if idle {
             last = now;
