@@ -96,7 +96,7 @@ pub(super) fn send(rec: &RecordingStream, window: Window, road: &[[f64; 2]]) -> 
         .into(),
         Horizontal::new([
             series(p, "RH (0–1)", "/humidity", &["cabin_rh", "vent_rh"]),
-            series(p, "Humidity ratio (kg/kg)", "/humidity", &["cabin_w_kg_kg"]),
+            series(p, "Humidity (kg/kg)", "/humidity", &["cabin_w_kg_kg"]),
             series(p, "CO₂ (ppm)", "/air", &[]),
             series(p, "Outside h (W/m²K)", "/convection", &[]),
         ])
