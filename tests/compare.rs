@@ -696,3 +696,35 @@ fn an_interrupted_variant_is_not_said_never_to_reach_comfort() {
     );
     assert!(!cut.contains("in neither"), "{cut}");
 }
+
+/// Recirculation in manual mode: the coil holds the vents, so the heat into the cabin hardly
+/// moves while the HVAC's energy falls by a third; the verdict says why (the coil's intake),
+/// which it did not (userpass10 #18: "changes by ±0 W … follows the HVAC" and nothing on
+/// the saving).
+#[test]
+fn recirculation_is_explained_by_what_the_coil_is_fed() {
+    let o = CompareOptions {
+        cycle: "us06".into(),
+        sets: vec!["ambient.t_c=35".into()],
+        variants: vec![
+            Variant::parse("A", "hvac.recirc=false").unwrap(),
+            Variant::parse("B", "hvac.recirc=true").unwrap(),
+        ],
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    let res = compare::run(&o).unwrap();
+    let v = compare::verdict(&res).join("\n");
+    assert!(
+        v.contains("so the difference is in the air it is fed (90 % against 0 % recirculated)"),
+        "{v}"
+    );
+    // The evaporator's energy is play's, and smaller with cabin air at the intake.
+    let (a, b) = (&res.results[0].summary, &res.results[1].summary);
+    assert!(
+        b.e_evap_kj < 0.8 * a.e_evap_kj,
+        "{} {}",
+        b.e_evap_kj,
+        a.e_evap_kj
+    );
+}

@@ -279,6 +279,27 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
             signed(d_loads, 0, "W"),
             ended(dt)
         );
+        // The energy moved while the heat into the cabin did not: the change is in the air
+        // the coil takes in (recirculation: the coil cools cabin air instead of outside air;
+        // userpass10 #18 found a −43 % left unexplained).
+        let e_pct = rel_pct(ea, eb).unwrap_or(0.0);
+        let d_evap = sb.e_evap_kj - sa.e_evap_kj;
+        let evap_mean_w = 1e3 * sa.e_evap_kj.abs() / sa.duration_s.max(1.0);
+        if e_pct.abs() >= 5.0 && d_hvac.abs() < 0.05 * evap_mean_w {
+            let _ = write!(
+                p,
+                " The HVAC's energy moves by {} with the heat it gives the cabin nearly the \
+                 same: the coil takes {:.0} kJ from its intake in {bn} against {:.0} kJ in {an} \
+                 ({}), so the difference is in the air it is fed ({:.0} % against {:.0} % \
+                 recirculated), not in what reaches the cabin.",
+                signed(e_pct, 1, "%"),
+                sb.e_evap_kj,
+                sa.e_evap_kj,
+                signed(d_evap, 0, "kJ"),
+                rb.recirc_pct,
+                ra.recirc_pct
+            );
+        }
     } else if h_pct.abs() >= 10.0 {
         let sun: f64 = loads
             .iter()
