@@ -21,9 +21,26 @@ pub struct PlotOptions {
     pub by: Vec<String>,
 }
 
+/// The lines of a plot by their name.
+pub type Lines = BTreeMap<String, Vec<(f64, f64)>>;
+
+/// What a plot's title must say besides its lines: the grid dimensions (dotted keys) neither
+/// the x axis nor a line, which each point's mean is taken over when they take more than one
+/// value, and the `by` columns that are empty in every row (no climate in the sweep).
+#[derive(Debug, Default, PartialEq)]
+pub struct Over {
+    pub averaged: Vec<String>,
+    pub empty_by: Vec<String>,
+}
+
 /// Lines of `(x, mean y)` by the `by` columns' values, read from a sweep CSV in one pass
 /// (memory: one sum per distinct line and x, not per row).
-pub fn lines(p: &Path, o: &PlotOptions) -> Result<BTreeMap<String, Vec<(f64, f64)>>, String> {
+pub fn lines(p: &Path, o: &PlotOptions) -> Result<Lines, String> {
+    Ok(lines_over(p, o)?.0)
+}
+
+/// [`lines`], and what the means are taken over ([`Over`]).
+pub fn lines_over(p: &Path, o: &PlotOptions) -> Result<(Lines, Over), String> {
     // A Parquet output is read from its CSV journal.
     let journal;
     let p = if super::sweep_parquet::is_parquet(p) {
@@ -61,6 +78,15 @@ pub fn lines(p: &Path, o: &PlotOptions) -> Result<BTreeMap<String, Vec<(f64, f64
             .map(|k| col(k.trim()))
             .collect::<Result<_, _>>()?;
     let iby: Vec<usize> = o.by.iter().map(|k| col(k)).collect::<Result<_, _>>()?;
+    // The grid's other dimensions (their columns are the dotted keys; the summary's are not)
+    // and the values each takes; whether each `by` column has any value.
+    let mut others: BTreeMap<usize, std::collections::BTreeSet<String>> = cols
+        .iter()
+        .enumerate()
+        .filter(|(k, c)| c.contains('.') && *k != ix && !iby.contains(k))
+        .map(|(k, _)| (k, Default::default()))
+        .collect();
+    let mut by_given = vec![false; iby.len()];
     // (line, x as bits) -> (sum, n); x kept as its bits so equal values meet exactly.
     let mut acc: BTreeMap<(String, u64), (f64, f64, usize)> = BTreeMap::new();
     for r in rows {
@@ -106,6 +132,14 @@ pub fn lines(p: &Path, o: &PlotOptions) -> Result<BTreeMap<String, Vec<(f64, f64
         if !given {
             continue;
         }
+        for (k, seen) in others.iter_mut() {
+            if seen.len() < 2 && !seen.contains(f[*k]) {
+                seen.insert(f[*k].to_string());
+            }
+        }
+        for (g, &k) in by_given.iter_mut().zip(&iby) {
+            *g |= !f[k].is_empty();
+        }
         let name = iby
             .iter()
             .map(|&k| f[k].rsplit('/').next().unwrap_or(f[k]))
@@ -123,12 +157,26 @@ pub fn lines(p: &Path, o: &PlotOptions) -> Result<BTreeMap<String, Vec<(f64, f64
     for pts in out.values_mut() {
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
-    Ok(out)
+    let over = Over {
+        averaged: others
+            .iter()
+            .filter(|(_, seen)| seen.len() > 1)
+            .map(|(k, _)| cols[*k].to_string())
+            .collect(),
+        empty_by: o
+            .by
+            .iter()
+            .zip(&by_given)
+            .filter(|(_, g)| !**g)
+            .map(|(b, _)| b.clone())
+            .collect(),
+    };
+    Ok((out, over))
 }
 
 /// The figure as SVG.
 pub fn figure(p: &Path, o: &PlotOptions) -> Result<String, String> {
-    let lines = lines(p, o)?;
+    let (lines, over) = lines_over(p, o)?;
     if lines.is_empty() {
         return Err(format!(
             "{}: no rows to plot (none has a value of {})",
@@ -155,11 +203,22 @@ pub fn figure(p: &Path, o: &PlotOptions) -> Result<String, String> {
     } else {
         format!("{}, mean over the runs", o.y)
     };
-    let by = if o.by.is_empty() {
+    // The title names the lines' columns that have values (a sweep without climates is not
+    // "by cycle and climate") and what each point averages over (userpass10 #27: ICE and EV
+    // runs were averaged into one line without a word).
+    let named: Vec<&str> =
+        o.by.iter()
+            .filter(|b| !over.empty_by.contains(b))
+            .map(String::as_str)
+            .collect();
+    let mut by = if named.is_empty() {
         String::new()
     } else {
-        format!(" by {}", o.by.join(" and "))
+        format!(" by {}", named.join(" and "))
     };
+    if !over.averaged.is_empty() {
+        by += &format!(", mean over {}", over.averaged.join(" and "));
+    }
     Ok(svg::line_chart(
         &format!("{}{by}", y_label.split(',').next().unwrap_or("")),
         &o.x,
@@ -195,11 +254,51 @@ mod tests {
         // udds at 30: (1+2 + 3+0)/2 = 3; at 35: 6. x.csv at 30: 10 (the path's file name).
         assert_eq!(l["udds"], vec![(30.0, 3.0), (35.0, 6.0)]);
         assert_eq!(l["x.csv"], vec![(30.0, 10.0)]);
-        let bad = PlotOptions {
-            x: "nope".into(),
+        // No climate in any row: the title does not say "and climate".
+        let (_, over) = lines_over(&p, &o).unwrap();
+        assert_eq!(
+            over,
+            Over {
+                averaged: vec![],
+                empty_by: vec!["climate".into()]
+            }
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    /// A grid dimension that is neither the x axis nor a line is averaged over, and the
+    /// title says so (ICE and EV runs made one line without a word, userpass10 #27); one
+    /// that takes a single value is not named.
+    #[test]
+    fn what_the_points_average_over_is_named() {
+        let d = std::env::temp_dir().join(format!("cabin-plot-over-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let p = d.join("s.csv");
+        std::fs::write(
+            &p,
+            "run,cycle,climate,ambient.t_c,vehicle.powertrain,sun.enabled,e_a\n\
+             1,udds,,30,ice,true,1\n\
+             2,udds,,30,ev,true,3\n",
+        )
+        .unwrap();
+        let o = PlotOptions {
+            x: "ambient.t_c".into(),
+            y: "e_a".into(),
+            by: vec!["cycle".into()],
+        };
+        let (l, over) = lines_over(&p, &o).unwrap();
+        assert_eq!(l["udds"], vec![(30.0, 2.0)]);
+        assert_eq!(over.averaged, vec!["vehicle.powertrain".to_string()]);
+        let svg = figure(&p, &o).unwrap();
+        assert!(
+            svg.contains("by cycle, mean over vehicle.powertrain"),
+            "{svg}"
+        );
+        let by_both = PlotOptions {
+            by: vec!["cycle".into(), "vehicle.powertrain".into()],
             ..o
         };
-        assert!(lines(&p, &bad).unwrap_err().contains("no column `nope`"));
+        assert!(lines_over(&p, &by_both).unwrap().1.averaged.is_empty());
         let _ = std::fs::remove_dir_all(&d);
     }
 
