@@ -76,9 +76,14 @@ pub fn warnings<'a>(
         if reasons.len() == modes.len() {
             seen.push(key);
             let names: Vec<&str> = modes.iter().map(|m| m.name()).collect();
+            // The set-point in manual still sets the comfort band the times are counted in.
+            let effect = if key == "control.setpoint_c" && modes.contains(&ControlMode::Manual) {
+                "it changes only the times to comfort"
+            } else {
+                "it changes nothing here"
+            };
             out.push(format!(
-                "warning: {flag} {s}: control.mode {} does not read {key}: {}; it changes \
-                 nothing here",
+                "warning: {flag} {s}: control.mode {} does not read {key}: {}; {effect}",
                 names.join(" / "),
                 reasons[0]
             ));

@@ -115,6 +115,11 @@ fn warnings_name_what_no_mode_reads() {
         w[0]
     );
     assert!(inert::warnings(&[Manual], [("--set", "hvac.fan_kg_s=0.1")]).is_empty());
+    let w = inert::warnings(&[Manual], [("--grid", "control.setpoint_c=20,24")]);
+    assert!(
+        w[0].ends_with("it changes only the times to comfort"),
+        "{w:?}"
+    );
     // A script that switches from off to auto reads the controller's keys in its auto part.
     assert!(inert::warnings(&[Off, Auto], [("--set", "control.fan_max_kg_s=0.1")]).is_empty());
     assert_eq!(
