@@ -728,3 +728,32 @@ fn recirculation_is_explained_by_what_the_coil_is_fed() {
         a.e_evap_kj
     );
 }
+
+/// Auto against manual on hot US06: the HVAC's fuel moves by more than its energy, because
+/// the blower's electricity passes the alternator; the verdict says so (userpass10 #19).
+#[test]
+fn fuel_and_energy_apart_are_explained_by_the_blower() {
+    let o = CompareOptions {
+        cycle: "us06".into(),
+        sets: vec!["ambient.t_c=35".into()],
+        variants: vec![
+            Variant::parse("A", "control.mode=manual").unwrap(),
+            Variant::parse("B", "control.mode=auto").unwrap(),
+        ],
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    };
+    let res = compare::run(&o).unwrap();
+    let (a, b) = (&res.results[0].summary, &res.results[1].summary);
+    let hvac = |s: &cabin::engine::Summary| s.e_compressor_kj + s.e_blower_kj + s.e_heater_elec_kj;
+    let (df, de) = (
+        b.fuel_hvac_l.unwrap() / a.fuel_hvac_l.unwrap() - 1.0,
+        hvac(b) / hvac(a) - 1.0,
+    );
+    assert!(df - de > 0.05, "fuel {df} energy {de}");
+    let v = compare::verdict(&res).join("\n");
+    assert!(
+        v.contains("a kJ of it costs more fuel than a kJ at the compressor's shaft"),
+        "{v}"
+    );
+}

@@ -364,6 +364,28 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     };
     if let (Some(cb), Some(ca)) = (cost(sb), cost(sa)) {
         let _ = write!(p, "\nIt costs {cb} in {bn} against {ca} in {an}.");
+        // Fuel and energy apart: the blower's electricity passes the alternator, so its kJ
+        // costs more fuel than one at the compressor's shaft (economy::fuel_kg_s; userpass10
+        // #19: energy +0.9 % beside fuel +12.1 %, unexplained).
+        if let (Some(fb), Some(fa)) = (sb.fuel_hvac_l, sa.fuel_hvac_l) {
+            let (f_pct, e_pct) = (rel_pct(fa, fb), rel_pct(ea, eb));
+            if let (Some(f), Some(e)) = (f_pct, e_pct)
+                && (f - e).abs() >= 5.0
+                && (sb.e_blower_kj - sa.e_blower_kj).abs() >= 0.05 * ea.abs().max(1.0)
+            {
+                let _ = write!(
+                    p,
+                    " The fuel moves by {} against the energy's {}: the blower draws {:.0} \
+                     against {:.0} kJ of electricity, and a kJ of it costs more fuel than a kJ \
+                     at the compressor's shaft (it passes the alternator, \
+                     engine.alternator_eff).",
+                    signed(f, 1, "%"),
+                    signed(e, 1, "%"),
+                    sb.e_blower_kj,
+                    sa.e_blower_kj
+                );
+            }
+        }
     }
     // 5. Comfort is the operative temperature's (air and walls' radiation), which can stay
     //    off while the air is at the set-point: said so, not to read as a contradiction.
