@@ -653,25 +653,35 @@ fn a_variant_with_the_climate_control_off_has_no_time_to_comfort_counted() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Variants A and B (`KEY=VALUE,…`) on `cycle` with the shared `sets`, no output folder.
+fn a_against_b(cycle: &str, sets: &[&str], a: &str, b: &str) -> CompareOptions {
+    CompareOptions {
+        cycle: cycle.into(),
+        sets: sets.iter().map(|s| s.to_string()).collect(),
+        variants: vec![
+            Variant::parse("A", a).unwrap(),
+            Variant::parse("B", b).unwrap(),
+        ],
+        cycles_dir: PathBuf::from("cycles"),
+        ..Default::default()
+    }
+}
+
 /// A variant stopped by a signal before its cabin got there is not said to "never" get there
 /// (the part that ran cannot show that): the verdict says where its run stopped, as the
 /// table's "not yet" does (session 21's note left the sentences saying "never").
 #[test]
 fn an_interrupted_variant_is_not_said_never_to_reach_comfort() {
-    let o = CompareOptions {
-        cycle: "park:300".into(),
-        sets: vec![
-            "ambient.t_c=42".into(),
-            "vehicle.powertrain=ev".into(),
-            "control.mode=auto".into(),
+    let o = a_against_b(
+        "park:300",
+        &[
+            "ambient.t_c=42",
+            "vehicle.powertrain=ev",
+            "control.mode=auto",
         ],
-        variants: vec![
-            Variant::parse("A", "control.setpoint_c=22").unwrap(),
-            Variant::parse("B", "control.setpoint_c=20").unwrap(),
-        ],
-        cycles_dir: PathBuf::from("cycles"),
-        ..Default::default()
-    };
+        "control.setpoint_c=22",
+        "control.setpoint_c=20",
+    );
     let mut res = compare::run(&o).unwrap();
     // An EV parked 300 s at 42 °C: neither operative temperature gets within 1 K.
     assert!(
@@ -703,16 +713,12 @@ fn an_interrupted_variant_is_not_said_never_to_reach_comfort() {
 /// the saving).
 #[test]
 fn recirculation_is_explained_by_what_the_coil_is_fed() {
-    let o = CompareOptions {
-        cycle: "us06".into(),
-        sets: vec!["ambient.t_c=35".into()],
-        variants: vec![
-            Variant::parse("A", "hvac.recirc=false").unwrap(),
-            Variant::parse("B", "hvac.recirc=true").unwrap(),
-        ],
-        cycles_dir: PathBuf::from("cycles"),
-        ..Default::default()
-    };
+    let o = a_against_b(
+        "us06",
+        &["ambient.t_c=35"],
+        "hvac.recirc=false",
+        "hvac.recirc=true",
+    );
     let res = compare::run(&o).unwrap();
     let v = compare::verdict(&res).join("\n");
     assert!(
@@ -733,16 +739,12 @@ fn recirculation_is_explained_by_what_the_coil_is_fed() {
 /// the blower's electricity passes the alternator; the verdict says so (userpass10 #19).
 #[test]
 fn fuel_and_energy_apart_are_explained_by_the_blower() {
-    let o = CompareOptions {
-        cycle: "us06".into(),
-        sets: vec!["ambient.t_c=35".into()],
-        variants: vec![
-            Variant::parse("A", "control.mode=manual").unwrap(),
-            Variant::parse("B", "control.mode=auto").unwrap(),
-        ],
-        cycles_dir: PathBuf::from("cycles"),
-        ..Default::default()
-    };
+    let o = a_against_b(
+        "us06",
+        &["ambient.t_c=35"],
+        "control.mode=manual",
+        "control.mode=auto",
+    );
     let res = compare::run(&o).unwrap();
     let (a, b) = (&res.results[0].summary, &res.results[1].summary);
     let hvac = |s: &cabin::engine::Summary| s.e_compressor_kj + s.e_blower_kj + s.e_heater_elec_kj;

@@ -134,83 +134,40 @@ fn warnings_name_what_no_mode_reads() {
 fn play_sweep_procedure_and_compare_warn_of_a_key_the_mode_does_not_read() {
     use crate::common::{cabin, stderr, tmp};
     let d = tmp("inert");
-    let said = "does not read hvac.fan_kg_s";
-    let o = cabin(
-        &d,
-        &[
-            "play",
-            "--cycle",
-            "park:60",
-            "--set",
-            "control.mode=auto",
-            "--set",
-            "hvac.fan_kg_s=0.1",
-            "-q",
-        ],
-    );
-    assert!(
-        o.status.success() && stderr(&o).contains(said),
-        "{}",
+    // Each command runs as before; what it says on standard error.
+    let said = |args: &[&str]| {
+        let o = cabin(&d, args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
         stderr(&o)
-    );
-    let o = cabin(
-        &d,
-        &[
-            "play",
-            "--cycle",
-            "park:60",
-            "--set",
-            "hvac.fan_kg_s=0.1",
-            "-q",
-        ],
-    );
+    };
+    let fan = "does not read hvac.fan_kg_s";
+    let auto = ["--cycle", "park:60", "--set", "control.mode=auto"];
+    let e = said(&[&["play"][..], &auto, &["--set", "hvac.fan_kg_s=0.1", "-q"]].concat());
+    assert!(e.contains(fan), "{e}");
+    let e = said(&[
+        "play",
+        "--cycle",
+        "park:60",
+        "--set",
+        "hvac.fan_kg_s=0.1",
+        "-q",
+    ]);
+    assert!(!e.contains("warning"), "{e}");
+    let grid = ["--grid", "hvac.fan_kg_s=0.04,0.08", "--out", "s.csv"];
+    let e = said(&[&["sweep"][..], &auto, &grid].concat());
     assert!(
-        o.status.success() && !stderr(&o).contains("warning"),
-        "{}",
-        stderr(&o)
+        e.contains("warning: --grid hvac.fan_kg_s=0.04,0.08: control.mode auto"),
+        "{e}"
     );
-    let o = cabin(
-        &d,
-        &[
-            "sweep",
-            "--cycle",
-            "park:60",
-            "--set",
-            "control.mode=auto",
-            "--grid",
-            "hvac.fan_kg_s=0.04,0.08",
-            "--out",
-            "s.csv",
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("warning: --grid hvac.fan_kg_s=0.04,0.08: control.mode auto"),
-        "{}",
-        stderr(&o)
-    );
-    let o = cabin(&d, &["procedure", "ac17", "--set", "hvac.fan_kg_s=0.1"]);
-    assert!(
-        o.status.success() && stderr(&o).contains(said),
-        "{}",
-        stderr(&o)
-    );
-    let o = cabin(
-        &d,
-        &[
-            "compare",
-            "--cycle",
-            "park:60",
-            "--set",
-            "control.mode=auto",
-            "--a",
-            "hvac.fan_kg_s=0.1",
-            "--b",
-            "control.fan_max_kg_s=0.1",
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let e = stderr(&o);
+    let e = said(&["procedure", "ac17", "--set", "hvac.fan_kg_s=0.1"]);
+    assert!(e.contains(fan), "{e}");
+    let variants = [
+        "--a",
+        "hvac.fan_kg_s=0.1",
+        "--b",
+        "control.fan_max_kg_s=0.1",
+    ];
+    let e = said(&[&["compare"][..], &auto, &variants].concat());
     assert!(
         e.contains("variant A hvac.fan_kg_s=0.1") && !e.contains("variant B"),
         "{e}"

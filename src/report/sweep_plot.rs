@@ -230,21 +230,27 @@ pub fn figure(p: &Path, o: &PlotOptions) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::PathBuf;
+
+    /// `text` written as `s.csv` in a fresh folder of its own: the folder and the file.
+    fn sweep_csv(tag: &str, text: &str) -> (PathBuf, PathBuf) {
+        let d = std::env::temp_dir().join(format!("cabin-plot-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let p = d.join("s.csv");
+        std::fs::write(&p, text).unwrap();
+        (d, p)
+    }
 
     #[test]
     fn means_by_line_and_x() {
-        let d = std::env::temp_dir().join(format!("cabin-plot-{}", std::process::id()));
-        std::fs::create_dir_all(&d).unwrap();
-        let p = d.join("s.csv");
-        std::fs::write(
-            &p,
+        let (d, p) = sweep_csv(
+            "means",
             "run,cycle,climate,ambient.t_c,e_a,e_b,grid,runs,shard\n\
              1,udds,,30,1,2,g,4,0/1\n\
              2,udds,,30,3,,g,4,0/1\n\
              3,udds,,35,5,1,g,4,0/1\n\
              4,cycles/x.csv,,30,10,0,g,4,0/1\n",
-        )
-        .unwrap();
+        );
         let o = PlotOptions {
             x: "ambient.t_c".into(),
             y: "e_a+e_b".into(),
@@ -271,16 +277,12 @@ mod tests {
     /// that takes a single value is not named.
     #[test]
     fn what_the_points_average_over_is_named() {
-        let d = std::env::temp_dir().join(format!("cabin-plot-over-{}", std::process::id()));
-        std::fs::create_dir_all(&d).unwrap();
-        let p = d.join("s.csv");
-        std::fs::write(
-            &p,
+        let (d, p) = sweep_csv(
+            "over",
             "run,cycle,climate,ambient.t_c,vehicle.powertrain,sun.enabled,e_a\n\
              1,udds,,30,ice,true,1\n\
              2,udds,,30,ev,true,3\n",
-        )
-        .unwrap();
+        );
         let o = PlotOptions {
             x: "ambient.t_c".into(),
             y: "e_a".into(),
@@ -306,18 +308,14 @@ mod tests {
     fn a_row_without_the_value_is_left_out_not_drawn_as_zero() {
         // time_to_comfort_s is empty for a run that never reached comfort: drawn as 0 s, a
         // line said "comfortable at once" for runs that never were.
-        let d = std::env::temp_dir().join(format!("cabin-plot-empty-{}", std::process::id()));
-        std::fs::create_dir_all(&d).unwrap();
-        let p = d.join("s.csv");
-        std::fs::write(
-            &p,
+        let (d, p) = sweep_csv(
+            "empty",
             "run,cycle,climate,ambient.t_c,time_to_comfort_s,grid,runs,shard\n\
              1,udds,,25,37,g,4,0/1\n\
              2,udds,,25,,g,4,0/1\n\
              3,udds,,30,,g,4,0/1\n\
              4,lap,,25,,g,4,0/1\n",
-        )
-        .unwrap();
+        );
         let o = PlotOptions {
             x: "ambient.t_c".into(),
             y: "time_to_comfort_s".into(),
