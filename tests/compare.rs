@@ -66,7 +66,7 @@ fn table_equals_the_play_a_user_types() {
         assert!(out.status.success(), "{}", crate::common::stderr(&out));
         let s = std::fs::read_to_string(&file).unwrap();
         let f = |k: &str| field(&s, k).unwrap_or_else(|| panic!("{k} in {s}"));
-        assert_eq!(row(&res, "compressor, kJ")[i], f("e_compressor_kj"));
+        assert_eq!(row(&res, "AC compressor, kJ")[i], f("e_compressor_kj"));
         assert_eq!(row(&res, "cabin T final, °C")[i], f("t_cabin_final_c"));
         assert_eq!(row(&res, "evaporator, kJ")[i], f("e_evap_kj"));
         // A load's mean is play's energy over the duration (userpass7 #3: the rows' plain
@@ -583,7 +583,7 @@ fn the_hvac_draws_its_electricity_not_the_heat_it_delivers() {
     let want = format!("the HVAC draws {:.0} against {:.0} kJ", drawn(b), drawn(a));
     assert!(report.contains(&want), "{want}");
     let heat = row(&res, "heater heat, kJ");
-    let elec = row(&res, "heater electricity, kJ");
+    let elec = row(&res, "heater electricity (PTC or heat pump), kJ");
     assert_eq!((heat[0], heat[1]), (a.e_heater_kj, b.e_heater_kj));
     assert_eq!((elec[0], elec[1]), (a.e_heater_elec_kj, b.e_heater_elec_kj));
     let _ = std::fs::remove_dir_all(&dir);
@@ -758,4 +758,49 @@ fn fuel_and_energy_apart_are_explained_by_the_blower() {
         v.contains("a kJ of it costs more fuel than a kJ at the compressor's shaft"),
         "{v}"
     );
+}
+
+/// Both in auto and at the set-point at the end, the verdict says how the two got there
+/// (the mean over the run and the time to air comfort, from the summaries), not that one
+/// "ends 0.01 K warmer" and "follows the other loads" (userpass10 #21: a heat pump's slower
+/// warm-up at −15 °C, 8 K colder at 342 s and 93 s later to comfort, went unsaid); and the
+/// heat pump's electricity is named as its compressor's, apart from the AC's (#20).
+#[test]
+fn two_auto_runs_at_their_set_point_are_told_apart_by_the_way_there() {
+    let o = a_against_b(
+        "udds",
+        &[
+            "ambient.t_c=-15",
+            "vehicle.powertrain=ev",
+            "control.mode=auto",
+        ],
+        "ev.heater=ptc",
+        "ev.heater=heat_pump",
+    );
+    let res = compare::run(&o).unwrap();
+    let (a, b) = (&res.results[0].summary, &res.results[1].summary);
+    // The premise: both end within 0.1 K of each other, B colder on the way and later.
+    assert!((a.t_cabin_final_c - b.t_cabin_final_c).abs() < 0.1);
+    let d_mean = b.t_cabin_mean_c - a.t_cabin_mean_c;
+    let (ta, tb) = (
+        a.time_to_air_comfort_s.unwrap(),
+        b.time_to_air_comfort_s.unwrap(),
+    );
+    assert!(d_mean < -0.2 && tb > ta, "{d_mean} {ta} {tb}");
+    let v = compare::verdict(&res).join("\n");
+    let want = format!(
+        "brings the cabin air to its set-point in both ({:.2} against {:.2} °C at the end), \
+         but on the way it is {:.2} K colder on average",
+        b.t_cabin_final_c,
+        a.t_cabin_final_c,
+        d_mean.abs()
+    );
+    assert!(v.contains(&want), "{want}\n{v}");
+    let want = format!("after {tb:.0} against {ta:.0} s (+{:.0} s)", tb - ta);
+    assert!(v.contains(&want), "{want}\n{v}");
+    assert!(!v.contains("follows the other loads"), "{v}");
+    assert!(!v.contains("ends 0."), "{v}");
+    assert!(v.contains("in B the heat pump's compressor"), "{v}");
+    // A colder cabin in winter is nearer the outside air, and loses less to it.
+    assert!(v.contains("is nearer the outside air, so it exchanges less heat"), "{v}");
 }

@@ -110,6 +110,9 @@ pub struct Context {
     pub fan_kg_s: f64,
     pub ac: bool,
     pub recirc: bool,
+    /// Whether the heat comes from a heat pump (an EV with `ev.heater = heat_pump`): its
+    /// electricity is a compressor's, which the AC's compressor figures do not include.
+    pub heat_pump: bool,
 }
 
 #[derive(Debug, Clone)]

@@ -1,6 +1,8 @@
 //! Running the variants (each a `Run`, in parallel) and writing the report's files.
 
 use super::*;
+use crate::physics::hvac::heat_source::EvHeater;
+use crate::physics::vehicle::Powertrain;
 
 /// Run every variant (in parallel) and tabulate.
 pub fn run(opts: &CompareOptions) -> Result<CompareResult, String> {
@@ -250,6 +252,8 @@ fn run_variant(
         fan_kg_s: cfg.model.hvac.fan_kg_s,
         ac: cfg.model.hvac.ac,
         recirc: cfg.model.hvac.recirc,
+        heat_pump: cfg.model.vehicle.powertrain == Powertrain::Ev
+            && cfg.model.ev.heater == EvHeater::HeatPump,
     };
     let mut plan = Plan::new(cfg, cycle.clone());
     plan.out = opts.out.as_ref().map(|d| d.join(format!("{}.csv", v.name)));

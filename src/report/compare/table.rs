@@ -53,14 +53,16 @@ pub(super) fn table_rows(results: &[VariantResult]) -> Vec<Row> {
     row("recirculated mean, %".into(), &|r| {
         100.0 * r.trace.ran.recirc_frac()
     });
-    row("compressor running, %".into(), &|r| {
+    row("AC compressor running, %".into(), &|r| {
         100.0 * r.trace.ran.compressor_on()
     });
     row("vent T mean, °C".into(), &|r| r.trace.ran.t_vent_c());
     row("evaporator, kJ".into(), &|r| r.summary.e_evap_kj);
-    row("compressor, kJ".into(), &|r| r.summary.e_compressor_kj);
+    row("AC compressor, kJ".into(), &|r| r.summary.e_compressor_kj);
     row("heater heat, kJ".into(), &|r| r.summary.e_heater_kj);
-    row("heater electricity, kJ".into(), &|r| {
+    // A heat pump's electricity is its compressor's, booked here and not in the AC's rows
+    // (userpass10 #20 read "compressor 0.0" for a heat pump as no compressor at all).
+    row("heater electricity (PTC or heat pump), kJ".into(), &|r| {
         r.summary.e_heater_elec_kj
     });
     row("blower, kJ".into(), &|r| r.summary.e_blower_kj);

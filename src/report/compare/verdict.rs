@@ -29,6 +29,11 @@ fn signed(v: f64, decimals: usize, unit: &str) -> String {
     format!("{sign}{s} {unit}").trim_end().to_string()
 }
 
+/// Both in auto, cabin airs this close at the end are the set-point held in both, K.
+const SETPOINT_HELD_K: f64 = 0.1;
+/// Mean cabin airs this far apart make the way to the set-point the story, K.
+const MEAN_APART_K: f64 = 0.2;
+
 /// `b` against `a` in percent of `a`, or None when `a` is about 0.
 fn rel_pct(a: f64, b: f64) -> Option<f64> {
     (a.abs() > 1e-9 && a.is_finite() && b.is_finite()).then(|| 100.0 * (b - a) / a.abs())
@@ -73,7 +78,7 @@ impl Ran {
 
     fn text(&self) -> String {
         format!(
-            "blower {:.3} kg/s, {:.0} % recirculated, compressor running {:.0} % of the time, \
+            "blower {:.3} kg/s, {:.0} % recirculated, AC compressor running {:.0} % of the time, \
              vents at {:.1} °C",
             self.fan_kg_s, self.recirc_pct, self.compressor_pct, self.t_vent_c
         )
@@ -121,16 +126,46 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
             )
         }
     };
-    let cabin = format!(
-        "the cabin air ends {} ({:.2} against {:.2} °C; {} on average over the run)",
-        ended(dt),
-        sb.t_cabin_final_c,
-        sa.t_cabin_final_c,
-        signed(dt_mean, 2, "K")
-    );
+    let (ra, rb) = (Ran::of(a), Ran::of(b));
+    // Both in auto and at the set-point at the end: the end state is the controller's, so
+    // the difference is in getting there (userpass10 #21: a heat pump's slower warm-up,
+    // 8 K colder at 342 s and 93 s later to comfort, read "ends 0.01 K warmer").
+    let at_setpoint = ra.mode == "auto" && rb.mode == "auto" && dt.abs() < SETPOINT_HELD_K;
+    let cabin = if at_setpoint && dt_mean.abs() >= MEAN_APART_K {
+        let later = match (sb.time_to_air_comfort_s, sa.time_to_air_comfort_s) {
+            (Some(tb), Some(ta)) => format!(
+                "; the air comes within 1 K of the set-point after {tb:.0} against {ta:.0} s \
+                 ({})",
+                signed(tb - ta, 0, "s")
+            ),
+            _ => String::new(),
+        };
+        format!(
+            "the controller brings the cabin air to its set-point in both ({:.2} against {:.2} \
+             °C at the end), but on the way it is {:.2} K {} on average over the run{later}",
+            sb.t_cabin_final_c,
+            sa.t_cabin_final_c,
+            dt_mean.abs(),
+            if dt_mean > 0.0 { "warmer" } else { "colder" }
+        )
+    } else {
+        format!(
+            "the cabin air ends {} ({:.2} against {:.2} °C; {} on average over the run)",
+            ended(dt),
+            sb.t_cabin_final_c,
+            sa.t_cabin_final_c,
+            signed(dt_mean, 2, "K")
+        )
+    };
+    let heater = match (a.context.heat_pump, b.context.heat_pump) {
+        (false, false) => "heater electricity".to_string(),
+        (true, true) => "heat-pump electricity".to_string(),
+        (false, true) => format!("heater electricity (in {bn} the heat pump's compressor)"),
+        (true, false) => format!("heater electricity (in {an} the heat pump's compressor)"),
+    };
     let energy = format!(
-        "the HVAC draws {:.0} against {:.0} kJ ({}; compressor {:.0} against {:.0}, heater \
-         electricity {:.0} against {:.0}, blower {:.0} against {:.0} kJ)",
+        "the HVAC draws {:.0} against {:.0} kJ ({}; AC compressor {:.0} against {:.0}, \
+         {heater} {:.0} against {:.0}, blower {:.0} against {:.0} kJ)",
         eb,
         ea,
         rel_pct(ea, eb).map_or("—".into(), |x| signed(x, 1, "%")),
@@ -142,7 +177,7 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         sa.e_blower_kj
     );
     let span_k = (a.context.t_amb_c - sa.t_cabin_final_c).abs().max(1.0);
-    let score_t = dt.abs() / span_k;
+    let score_t = if at_setpoint { dt_mean.abs() } else { dt.abs() } / span_k;
     let score_e = if ea.abs() > 1e-9 {
         (eb - ea).abs() / ea.abs()
     } else {
@@ -172,7 +207,6 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         .filter(|(k, _)| *k != hvac_k)
         .map(|(_, (_, x, y))| y - x)
         .sum();
-    let (ra, rb) = (Ran::of(a), Ran::of(b));
     let (ha, hb) = (a.trace.stats.h_out_mean(), b.trace.stats.h_out_mean());
     let h_pct = rel_pct(ha, hb).unwrap_or(0.0);
     let fan_pct = rel_pct(ra.fan_kg_s, rb.fan_kg_s).unwrap_or(0.0);
@@ -249,7 +283,26 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
         // manual mode: the coil holds the vents, so it changes the coil's load, and the
         // cabin moves with whatever else differs).
         let hvac_leads = d_hvac.abs() >= d_loads.abs() && (dt.abs() < 0.005 || d_hvac * dt > 0.0);
-        let follows = if hvac_leads && dt.abs() < 0.005 {
+        let follows = if at_setpoint {
+            // In auto the controller gives the cabin what its loads take, so neither
+            // "follows" the other: the HVAC's change is the other loads' answered.
+            if dt_mean.abs() >= MEAN_APART_K {
+                // Nearer the outside air on average, the cabin exchanges less heat with it.
+                let winter = sa.t_cabin_mean_c > a.context.t_amb_c;
+                let nearer = (dt_mean < 0.0) == winter;
+                format!(
+                    "the controller answers the other loads, and they move with the cabin \
+                     air: {bn}'s, {:.2} K {} on average, is {} the outside air, so it \
+                     exchanges {} heat with it",
+                    dt_mean.abs(),
+                    if dt_mean > 0.0 { "warmer" } else { "colder" },
+                    if nearer { "nearer" } else { "further from" },
+                    if nearer { "less" } else { "more" }
+                )
+            } else {
+                "the controller holds the cabin air at its set-point in both".to_string()
+            }
+        } else if hvac_leads && dt.abs() < 0.005 {
             // Nothing to follow: "follows the HVAC: it ends the same" read oddly (userpass9
             // #12). In auto the controller is why.
             if ra.mode == "auto" && rb.mode == "auto" {
@@ -271,13 +324,18 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
             };
             format!("the cabin air follows the other loads, not the HVAC{vents}")
         };
+        // At the set-point in both the end says nothing more ("…: it ends 0.01 K warmer").
+        let ends = if at_setpoint {
+            String::new()
+        } else {
+            format!(": it ends {}", ended(dt))
+        };
         let _ = write!(
             p,
             "the HVAC's own heat flow changes by {} while the other loads change by {} net, so \
-             {follows}: it ends {}.",
+             {follows}{ends}.",
             signed(d_hvac, 0, "W"),
             signed(d_loads, 0, "W"),
-            ended(dt)
         );
         // The energy moved while the heat into the cabin did not: the change is in the air
         // the coil takes in (recirculation: the coil cools cabin air instead of outside air;
