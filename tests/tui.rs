@@ -690,3 +690,37 @@ fn an_ev_standing_still_says_so_within_the_panel() {
         "{line}"
     );
 }
+
+/// A restart at speed max runs to the end before the next screen; the popup and the status
+/// line name the new run and say why it is over already, so that R does not look as if it
+/// did nothing (userpass10 #5: the same popup came back with only its wall time changed).
+#[test]
+fn a_restart_at_speed_max_names_its_run() {
+    let mut a = app();
+    while a.step_once() {}
+    let first = render(&a, 80, 24);
+    assert!(first.contains(" end of cycle ") && !first.contains("run 2"), "{first}");
+    for _ in 0..10 {
+        a.handle(Action::Faster);
+    }
+    assert!(a.pacer.factor().is_none(), "at max");
+    a.handle(Action::Restart);
+    assert!(a.summary.is_none(), "a new run");
+    for _ in 0..1000 {
+        if a.summary.is_some() {
+            break;
+        }
+        a.tick(
+            std::time::Duration::from_millis(40),
+            std::time::Duration::from_secs(5),
+        );
+    }
+    assert!(a.summary.is_some(), "ran to the end");
+    let s = render(&a, 80, 24);
+    assert!(s.contains(" end of cycle, run 2 "), "{s}");
+    assert!(
+        a.status.starts_with("end of run 2, at speed max at once: < slows the next"),
+        "{}",
+        a.status
+    );
+}

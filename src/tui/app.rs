@@ -508,7 +508,17 @@ impl App {
             let summary = self.live_mut().end();
             self.summary = Some(summary);
             self.scroll = 0;
-            self.say("end of cycle: R restarts, L picks another, q quits");
+            // At speed max a restart runs to the end before the next screen: say so, with
+            // the run's number, or the popup reads as the last run's (userpass10 #5).
+            let msg = match (self.run, self.pacer.factor()) {
+                (1, _) => "end of cycle: R restarts, L picks another, q quits".to_string(),
+                (n, None) => format!(
+                    "end of run {n}, at speed max at once: < slows the next; R restarts, L \
+                     picks another, q quits"
+                ),
+                (n, Some(_)) => format!("end of run {n}: R restarts, L picks another, q quits"),
+            };
+            self.say(msg);
             for n in self.live_mut().take_notes() {
                 self.say(n);
             }
@@ -875,11 +885,17 @@ impl App {
         self.summary = None;
         self.scroll = 0;
         self.sample();
+        // A cycle from the picker is a new cycle, not a restart (userpass10 #16).
+        let verb = if began == "restart" {
+            "restarted"
+        } else {
+            "new cycle"
+        };
         let mut msg = if keep.is_empty() {
-            format!("restarted {}", self.cycle_name)
+            format!("{verb} {}", self.cycle_name)
         } else {
             format!(
-                "restarted {} with the dashboard's settings ({} changed from the config)",
+                "{verb} {} with the dashboard's settings ({} changed from the config)",
                 self.cycle_name,
                 keep.len()
             )

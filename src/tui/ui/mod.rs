@@ -123,7 +123,7 @@ pub fn draw(f: &mut Frame, app: &App, keys: &Keymap, th: &Theme) {
         picker(f, area, names, *row, th);
     } else if let Some(s) = &app.summary {
         let text = crate::output::summary::table(s);
-        summary(f, area, &text, app.scroll, th);
+        summary(f, area, &text, app.scroll, app.run, th);
     }
 }
 
@@ -188,7 +188,9 @@ fn words(line: &str) -> Vec<String> {
 }
 
 /// The end-of-cycle summary: wrapped to the screen, scrolled with ↑↓.
-fn summary(f: &mut Frame, area: Rect, text: &str, scroll: u16, th: &Theme) {
+/// `run`: the workbench's run number (1 the first): a restart's popup names its run, or one
+/// that ended at once at speed max looked like the last (userpass10 #5).
+fn summary(f: &mut Frame, area: Rect, text: &str, scroll: u16, run: usize, th: &Theme) {
     let widest = text.lines().map(|l| l.chars().count()).max().unwrap_or(20);
     let w = (widest as u16 + 4).min(area.width);
     let lines = wrap(text, w.saturating_sub(4) as usize);
@@ -197,14 +199,19 @@ fn summary(f: &mut Frame, area: Rect, text: &str, scroll: u16, th: &Theme) {
     let max_scroll = lines.len().saturating_sub(visible);
     let top = (scroll as usize).min(max_scroll);
     let more = max_scroll > 0;
+    let which = if run > 1 {
+        format!(", run {run}")
+    } else {
+        String::new()
+    };
     let title = if more {
         format!(
-            " end of cycle {}/{} ↑↓ · R restart · L cycle · q quit ",
+            " end of cycle{which} {}/{} ↑↓ · R restart · L cycle · q quit ",
             top + visible,
             lines.len()
         )
     } else {
-        " end of cycle — R restart · L another cycle · q quit ".to_string()
+        format!(" end of cycle{which} — R restart · L another cycle · q quit ")
     };
     let r = centered(area, w.max(title.chars().count() as u16 + 2), h);
     let shown: Vec<Line> = lines
