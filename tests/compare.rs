@@ -802,5 +802,8 @@ fn two_auto_runs_at_their_set_point_are_told_apart_by_the_way_there() {
     assert!(!v.contains("ends 0."), "{v}");
     assert!(v.contains("in B the heat pump's compressor"), "{v}");
     // A colder cabin in winter is nearer the outside air, and loses less to it.
-    assert!(v.contains("is nearer the outside air, so it exchanges less heat"), "{v}");
+    assert!(
+        v.contains("is nearer the outside air, so it exchanges less heat"),
+        "{v}"
+    );
 }

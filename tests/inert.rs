@@ -172,5 +172,44 @@ fn play_sweep_procedure_and_compare_warn_of_a_key_the_mode_does_not_read() {
         e.contains("variant A hvac.fan_kg_s=0.1") && !e.contains("variant B"),
         "{e}"
     );
+    // A shared --set that only some variants ignore names them; one all ignore does not
+    // (userpass11 #23: "control.mode off does not read hvac.ac" with B in manual).
+    let shared = ["--cycle", "park:60", "--set", "hvac.ac=false"];
+    let e = said(
+        &[
+            &["compare"][..],
+            &shared,
+            &["--a", "control.mode=off", "--b", "control.mode=manual"],
+        ]
+        .concat(),
+    );
+    assert!(
+        e.contains(
+            "warning: --set (in variant A) hvac.ac=false: control.mode off does not read hvac.ac"
+        ),
+        "{e}"
+    );
+    let e = said(
+        &[
+            &["compare"][..],
+            &shared,
+            &["--a", "control.mode=off", "--b", "control.mode=off"],
+        ]
+        .concat(),
+    );
+    assert!(
+        e.contains("warning: --set hvac.ac=false: control.mode off"),
+        "{e}"
+    );
+    assert_eq!(e.matches("warning").count(), 1, "{e}");
+    let e = said(
+        &[
+            &["compare"][..],
+            &shared,
+            &["--a", "control.mode=manual", "--b", "control.mode=auto"],
+        ]
+        .concat(),
+    );
+    assert!(!e.contains("warning"), "{e}");
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -699,7 +699,10 @@ fn a_restart_at_speed_max_names_its_run() {
     let mut a = app();
     while a.step_once() {}
     let first = render(&a, 80, 24);
-    assert!(first.contains(" end of cycle ") && !first.contains("run 2"), "{first}");
+    assert!(
+        first.contains(" end of cycle ") && !first.contains("run 2"),
+        "{first}"
+    );
     for _ in 0..10 {
         a.handle(Action::Faster);
     }
@@ -719,7 +722,8 @@ fn a_restart_at_speed_max_names_its_run() {
     let s = render(&a, 80, 24);
     assert!(s.contains(" end of cycle, run 2 "), "{s}");
     assert!(
-        a.status.starts_with("end of run 2, at speed max at once: < slows the next"),
+        a.status
+            .starts_with("end of run 2, at speed max at once: < slows the next"),
         "{}",
         a.status
     );

@@ -1,6 +1,7 @@
 //! Running the variants (each a `Run`, in parallel) and writing the report's files.
 
 use super::*;
+use crate::physics::control::ControlMode;
 use crate::physics::hvac::heat_source::EvHeater;
 use crate::physics::vehicle::Powertrain;
 
@@ -96,6 +97,7 @@ fn variant_configs(opts: &CompareOptions) -> Result<Built, String> {
         None => Vec::new(),
     };
     let mut warned: Vec<String> = Vec::new();
+    let mut modes: Vec<ControlMode> = Vec::new();
     for v in &opts.variants {
         let mut b = ConfigBuilder::new();
         for f in &opts.configs {
@@ -129,18 +131,52 @@ fn variant_configs(opts: &CompareOptions) -> Result<Built, String> {
         };
         let cfg = b.build().map_err(named)?;
         run::check_start(&cfg, &sets)?;
-        let flagged = opts
-            .sets
-            .iter()
-            .map(|s| ("--set", s.as_str()))
-            .chain(v.sets.iter().map(|s| (own.as_str(), s.as_str())));
-        for w in crate::inert::warnings(&[cfg.model.control.mode], flagged) {
+        // The variant's own keys warn at once, named by the variant; a shared --set is
+        // weighed over every variant below.
+        let mode = cfg.model.control.mode;
+        let flagged = v.sets.iter().map(|s| (own.as_str(), s.as_str()));
+        for w in crate::inert::warnings(&[mode], flagged) {
             if !warned.contains(&w) {
                 crate::output::stdio::warn(&w);
                 warned.push(w);
             }
         }
+        modes.push(mode);
         cfgs.push(cfg);
+    }
+    // A shared --set that some variants' modes do not read: those variants are named (a
+    // bare "control.mode off does not read hvac.ac" with variant B in manual, which reads it,
+    // read as if it held for the whole comparison; userpass11 #23).
+    for s in &opts.sets {
+        let ignoring: Vec<&str> = opts
+            .variants
+            .iter()
+            .zip(&modes)
+            .filter(|(_, m)| !crate::inert::warnings(&[**m], [("--set", s.as_str())]).is_empty())
+            .map(|(v, _)| v.name.as_str())
+            .collect();
+        if ignoring.is_empty() {
+            continue;
+        }
+        let mut of: Vec<ControlMode> = Vec::new();
+        for (v, m) in opts.variants.iter().zip(&modes) {
+            if ignoring.contains(&v.name.as_str()) && !of.contains(m) {
+                of.push(*m);
+            }
+        }
+        let flag = if ignoring.len() == opts.variants.len() {
+            "--set".to_string()
+        } else {
+            let and = if ignoring.len() == 1 {
+                "variant"
+            } else {
+                "variants"
+            };
+            format!("--set (in {and} {})", ignoring.join(", "))
+        };
+        for w in crate::inert::warnings(&of, [(flag.as_str(), s.as_str())]) {
+            crate::output::stdio::warn(&w);
+        }
     }
     for (v, cfg) in opts.variants.iter().zip(&cfgs) {
         read.extend(run::read_files(cfg, &opts.cycle, &opts.cycles_dir));
