@@ -47,9 +47,9 @@ pub struct SweepArgs {
     /// runs finish; a rerun into the same file skips the runs already in it (resume).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Run only slice I of N (I from 0: `$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`
-    /// with `--array=0-(N-1)`, or `$JOB_COMPLETION_INDEX/N`); `cabin sweep merge` joins
-    /// the slices.
+    /// Run only slice I of N (I from 0: `$SLURM_ARRAY_TASK_ID/N` with `--array=0-(N-1)`,
+    /// or `$JOB_COMPLETION_INDEX/N`; N written out, at most the grid's runs); `cabin sweep
+    /// merge` joins the slices.
     #[arg(long, value_name = "I/N", default_value = "0/1")]
     shard: crate::report::shard::Shard,
     /// No progress line.
