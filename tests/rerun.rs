@@ -160,6 +160,52 @@ fn a_saved_recording_holds_the_scene_and_equals_the_csv() {
     assert_eq!(seg_rows, ((poses - 1) as f64 / 125.0).ceil() as usize);
 }
 
+/// A viewer opening a saved file reads it from the start: the static scene (each series's
+/// name and colour, the car's meshes, the road) comes before the first frame, so the plots
+/// are styled and the car is there from the first screen (userpass10 #30: a 10 MB UDDS
+/// recording showed raw entity names, default colours and no car while it loaded, the static
+/// chunks being the file's last, written at the end of a run shorter than the batcher's 5 s).
+#[test]
+fn a_saved_recording_opens_with_its_scene_before_its_frames() {
+    let d = tmp("order");
+    let o = cabin(
+        &d,
+        &["play", "--cycle", "udds", "--rerun", "save=udds.rrd", "-q"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let file = BufReader::new(fs::File::open(d.join("udds.rrd")).unwrap());
+    // (entity path, static) of every data chunk, in the file's order.
+    let mut order: Vec<(String, bool)> = Vec::new();
+    for msg in DecoderApp::decode_lazy(file) {
+        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("a valid .rrd")
+            && !store.is_blueprint()
+        {
+            let c = Chunk::from_arrow_msg(&arrow).unwrap();
+            order.push((c.entity_path().to_string(), c.is_static()));
+        }
+    }
+    let first_frame = order
+        .iter()
+        .position(|(p, st)| !st && p == "/world/vehicle")
+        .expect("a pose");
+    let scene: Vec<&str> = ["/world/vehicle/body", "/world/vehicle/cabin", "/world/road"]
+        .into_iter()
+        .chain(cabin::mirror::series::SERIES.iter().map(|s| s.path))
+        .collect();
+    for p in scene {
+        let at = order
+            .iter()
+            .position(|(q, st)| *st && q == p)
+            .unwrap_or_else(|| panic!("{p}: no static chunk"));
+        assert!(
+            at < first_frame,
+            "{p}: static chunk {at} of {} after the first frame's {first_frame}",
+            order.len()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// The blueprint's chunks of a recording, by entity path.
 fn blueprint_chunks(path: &Path) -> BTreeMap<String, Vec<Chunk>> {
     let file = BufReader::new(fs::File::open(path).unwrap());

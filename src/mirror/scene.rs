@@ -225,13 +225,13 @@ impl Scene {
         )
         .map_err(err)?;
         for s in SERIES {
-            rec.log_static(
-                s.path,
-                &rerun::SeriesLines::new()
-                    .with_names([s.name])
-                    .with_colors([rerun::Color::from_rgb(s.rgb[0], s.rgb[1], s.rgb[2])]),
-            )
-            .map_err(err)?;
+            let mut style = rerun::SeriesLines::new()
+                .with_names([s.name])
+                .with_colors([rerun::Color::from_rgb(s.rgb[0], s.rgb[1], s.rgb[2])]);
+            if s.path == "/loads/q_tot_w" {
+                style = style.with_widths([super::series::NET_WIDTH_PX]);
+            }
+            rec.log_static(s.path, &style).map_err(err)?;
         }
         rec.set_duration_secs(TIMELINE, 0.0);
         rec.log(

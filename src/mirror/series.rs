@@ -4,6 +4,9 @@
 use crate::engine::Signals;
 use crate::physics::load::Load;
 
+/// The net load's line width in the viewer, px (the others keep the viewer's default).
+pub const NET_WIDTH_PX: f32 = 2.5;
+
 pub struct Series {
     pub path: &'static str,
     /// Legend name, unit included (Rerun scalars carry no unit of their own).
@@ -19,7 +22,9 @@ macro_rules! series {
 }
 
 // Colours follow the workbench's theme where it has one (cabin amber, vent cyan, ambient
-// grey, set-point green; loads as in the stacked-load chart).
+// grey, set-point green). The three sun loads are yellow, orange and olive, apart (three
+// yellows could not be told apart; userpass10 #32), and the net load is drawn wider
+// (`NET_WIDTH_PX`), which told it from the grey ambient load where the two cross.
 pub const SERIES: &[Series] = series![
     "/thermal/cabin_temp_c", "cabin (°C)", [255, 176, 0], |s| s.t_cabin_c;
     "/thermal/vent_temp_c", "vent (°C)", [0, 200, 255], |s| s.t_vent_c;
@@ -36,8 +41,8 @@ pub const SERIES: &[Series] = series![
     "/convection/h_out_w_m2k", "outside h (W/m²K)", [90, 200, 200], |s| s.out.h_out_w_m2k;
     "/loads/q_met_w", "metabolic (W)", [240, 120, 160], |s| s.out.flows.loads[Load::Met];
     "/loads/q_dir_w", "sun direct (W)", [255, 210, 0], |s| s.out.flows.loads[Load::Dir];
-    "/loads/q_dif_w", "sun diffuse (W)", [255, 235, 130], |s| s.out.flows.loads[Load::Dif];
-    "/loads/q_ref_w", "sun reflected (W)", [200, 180, 90], |s| s.out.flows.loads[Load::Ref];
+    "/loads/q_dif_w", "sun diffuse (W)", [255, 140, 30], |s| s.out.flows.loads[Load::Dif];
+    "/loads/q_ref_w", "sun reflected (W)", [150, 160, 30], |s| s.out.flows.loads[Load::Ref];
     "/loads/q_amb_w", "ambient (W)", [170, 170, 170], |s| s.out.flows.loads[Load::Amb];
     "/loads/q_exh_w", "exhaust (W)", [150, 90, 60], |s| s.out.flows.loads[Load::Exh];
     "/loads/q_eng_w", "engine (W)", [220, 90, 40], |s| s.out.flows.loads[Load::Eng];

@@ -531,9 +531,16 @@ fn run(rec: RecordingStream, out: &Out, plan: Plan, rx: Receiver<Ctl>, flags: &F
     // Simulated time only: no wall-clock column, so the same inputs give the same data.
     rec.set_log_time_enabled(false);
     let mut scene = scene::Scene::new(&info);
+    // The static scene (series names and colours, the car's meshes, the road) is pushed out
+    // of the batcher at once, ahead of the first frames: the batcher holds small rows until
+    // its tick (5 s for a file), so a headless run shorter than that wrote them after every
+    // frame, and a viewer opening the file showed raw entity names, default colours and no
+    // car until the file had loaded to its end (userpass10 #30). Only the batcher is flushed
+    // here (no wait for the sink: a viewer still connecting does not hold the run).
     if let Err(e) = scene
         .log_static(&rec, &info)
         .and_then(|()| layout::send(&rec, window, &info.road))
+        .and_then(|()| rec.flush_async().map_err(|e| e.to_string()))
     {
         warn.send(format!("Rerun: {e}; mirror off")).ok();
         on.store(false, Ordering::Relaxed);
