@@ -265,6 +265,29 @@ fn a_saved_recordings_plots_show_the_whole_run() {
             (TimeRangeBoundary::Infinite, TimeRangeBoundary::Infinite),
             "{p}"
         );
+        // A plot of one series hides its legend (the title names it; the legend covered
+        // the data's lower left, userpass10 #31); a plot of several keeps it.
+        use rerun::components::{Name, Visible};
+        let name = bp[p]
+            .iter()
+            .find_map(|c| c.component_batch::<Name>("ViewBlueprint:display_name".into(), 0))
+            .expect("a name")
+            .unwrap()[0]
+            .to_string();
+        let hidden = bp.get(&format!("{p}/PlotLegend")).is_some_and(|cs| {
+            cs.iter().any(|c| {
+                c.component_batch::<Visible>("PlotLegend:visible".into(), 0)
+                    .and_then(|v| v.ok())
+                    .is_some_and(|v| v.first().is_some_and(|x| !x.0.0))
+            })
+        });
+        let single = [
+            "Humidity (kg/kg)",
+            "CO₂ (ppm)",
+            "Outside h (W/m²K)",
+            "Speed (m/s)",
+        ];
+        assert_eq!(hidden, single.contains(&name.as_str()), "{name}");
     }
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -19,6 +19,7 @@
 //! the run's first five minutes goes back to this one then.
 
 use super::scene::FORCES;
+use super::series::SERIES;
 use super::view::{Window, straight_road_eye};
 use rerun::RecordingStream;
 use rerun::blueprint::components::PanelState;
@@ -28,7 +29,7 @@ use rerun::blueprint::{
 };
 use rerun::datatypes::{TimeInt, TimeRange, TimeRangeBoundary};
 use rerun::external::re_log_types::BlueprintActivationCommand;
-use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, TimeAxis};
+use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, PlotLegend, TimeAxis};
 use rerun::log::LogMsg;
 
 /// The plots' view range for a window.
@@ -47,8 +48,11 @@ fn range(window: Window) -> TimeRange {
     }
 }
 
-/// A time-series view; its blueprint path is kept in `plots` for the time axis.
-fn series(plots: &mut Vec<String>, name: &str, origin: &str, contents: &[&str]) -> ContainerLike {
+/// A plot's blueprint path (for its time axis and legend) and how many series it shows.
+type Plot = (String, usize);
+
+/// A time-series view; its blueprint path and series count are kept in `plots`.
+fn series(plots: &mut Vec<Plot>, name: &str, origin: &str, contents: &[&str]) -> ContainerLike {
     let v = TimeSeriesView::new(name).with_origin(origin);
     let c: ContainerLike = if contents.is_empty() {
         v.into()
@@ -56,8 +60,14 @@ fn series(plots: &mut Vec<String>, name: &str, origin: &str, contents: &[&str]) 
         v.with_contents(contents.iter().map(|c| format!("$origin/{c}")))
             .into()
     };
+    let shown = if contents.is_empty() {
+        let under = format!("{origin}/");
+        SERIES.iter().filter(|s| s.path.starts_with(&under)).count()
+    } else {
+        contents.len()
+    };
     if let ContainerLike::View(view) = &c {
-        plots.push(view.blueprint_path().to_string());
+        plots.push((view.blueprint_path().to_string(), shown));
     }
     c
 }
@@ -123,15 +133,16 @@ pub(super) fn send(rec: &RecordingStream, window: Window, road: &[[f64; 2]]) -> 
         .map_err(|e| e.to_string())
 }
 
-/// Send `blueprint` with each plot's time axis set to `range`, and the road view's eye when
-/// one is given. The SDK's views have no setters for these view properties (0.36.3), so the
+/// Send `blueprint` with each plot's time axis set to `range`, the legend of a plot of one
+/// series hidden (its title names it, and the legend covered the data's lower left:
+/// userpass10 #31), and the road view's eye when one is given. The SDK's views have no setters for these view properties (0.36.3), so the
 /// blueprint's messages are taken from a stream in memory, and each property is logged into
 /// the same blueprint store, at the path the viewer reads it from (`view/ID/TimeAxis`,
 /// `view/ID/EyeControls3D`), before the blueprint is activated.
 fn send_with_properties(
     rec: &RecordingStream,
     blueprint: &Blueprint,
-    plots: &[String],
+    plots: &[Plot],
     range: TimeRange,
     road_eye: Option<(String, EyeControls3D)>,
 ) -> rerun::RecordingStreamResult<()> {
@@ -151,11 +162,17 @@ fn send_with_properties(
         .blueprint()
         .memory()?;
     props.set_time_sequence("blueprint", 0);
-    for path in plots {
+    for (path, shown) in plots {
         props.log(
             format!("{path}/TimeAxis"),
             &TimeAxis::new().with_view_range(range),
         )?;
+        if *shown == 1 {
+            props.log(
+                format!("{path}/PlotLegend"),
+                &PlotLegend::new().with_visible(false),
+            )?;
+        }
     }
     if let Some((path, eye)) = road_eye {
         props.log(format!("{path}/EyeControls3D"), &eye)?;
