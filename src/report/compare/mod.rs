@@ -113,6 +113,8 @@ pub struct Context {
     /// Whether the heat comes from a heat pump (an EV with `ev.heater = heat_pump`): its
     /// electricity is a compressor's, which the AC's compressor figures do not include.
     pub heat_pump: bool,
+    /// The controller's set-point, °C (auto's target).
+    pub setpoint_c: f64,
 }
 
 #[derive(Debug, Clone)]

@@ -290,6 +290,7 @@ fn run_variant(
         recirc: cfg.model.hvac.recirc,
         heat_pump: cfg.model.vehicle.powertrain == Powertrain::Ev
             && cfg.model.ev.heater == EvHeater::HeatPump,
+        setpoint_c: cfg.model.control.setpoint_c,
     };
     let mut plan = Plan::new(cfg, cycle.clone());
     plan.out = opts.out.as_ref().map(|d| d.join(format!("{}.csv", v.name)));

@@ -31,6 +31,9 @@ fn signed(v: f64, decimals: usize, unit: &str) -> String {
 
 /// Both in auto, cabin airs this close at the end are the set-point held in both, K.
 const SETPOINT_HELD_K: f64 = 0.1;
+/// A cabin air this close to its set-point at the end is held there by the controller, K
+/// (a pull-down at full power can end near the other variant's without reaching it).
+const SETPOINT_NEAR_K: f64 = 0.5;
 /// Mean cabin airs this far apart make the way to the set-point the story, K.
 const MEAN_APART_K: f64 = 0.2;
 
@@ -130,7 +133,11 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
     // Both in auto and at the set-point at the end: the end state is the controller's, so
     // the difference is in getting there (userpass10 #21: a heat pump's slower warm-up,
     // 8 K colder at 342 s and 93 s later to comfort, read "ends 0.01 K warmer").
-    let at_setpoint = ra.mode == "auto" && rb.mode == "auto" && dt.abs() < SETPOINT_HELD_K;
+    let held = |r: &VariantResult| {
+        (r.summary.t_cabin_final_c - r.context.setpoint_c).abs() < SETPOINT_NEAR_K
+    };
+    let at_setpoint =
+        ra.mode == "auto" && rb.mode == "auto" && dt.abs() < SETPOINT_HELD_K && held(a) && held(b);
     let cabin = if at_setpoint && dt_mean.abs() >= MEAN_APART_K {
         let later = match (sb.time_to_air_comfort_s, sa.time_to_air_comfort_s) {
             (Some(tb), Some(ta)) => format!(
