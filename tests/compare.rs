@@ -162,12 +162,16 @@ fn outputs_and_figures_for_every_variant() {
     // The psychrometric chart: RH lines labelled and cut at the chart's top, start and end
     // markers for every variant's cabin and vent, the ambient state.
     let p = std::fs::read_to_string(dir.join("psychrometric.svg")).unwrap();
-    for l in ["100 %", "20 %", "A cabin", "vent", "ambient"] {
+    for l in ["100 %", "20 %", "A cabin", "A vent", "ambient"] {
         assert!(
             p.contains(&format!(">{l}")) || p.contains(&format!(", {l}")),
             "{l}"
         );
     }
+    // Every mark names its variant (no bare "vent"), and the RH family has one legend row
+    // (userpass10 #24: five grey "RH nn %" rows, two bare "vent" labels side by side).
+    assert!(!p.contains(">vent") && !p.contains(", vent"), "{p}");
+    assert_eq!(p.matches(">RH ").count(), 1, "{p}");
     // Markers for the states only (one shared start, the variants' ends), none for the RH
     // lines, whose labels stand alone.
     assert!(p.matches("<circle").count() >= 4, "{p}");

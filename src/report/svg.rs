@@ -313,7 +313,9 @@ fn chart(
         .max()
         .unwrap_or(0) as f64;
     let extra_w = (LEGEND_X + LEGEND_CHAR_W * longest + 10.0 - 190.0).max(0.0);
-    let extra_h = (40.0 + 14.0 + 18.0 * series.len() as f64 - 420.0).max(0.0);
+    // A series without a name (one of a family the first names) has no legend row.
+    let rows = series.iter().filter(|s| !s.name.is_empty()).count();
+    let extra_h = (40.0 + 14.0 + 18.0 * rows as f64 - 420.0).max(0.0);
     let (w, h) = (900.0 + extra_w, 420.0 + extra_h);
     let (l, r, t, b) = (70.0, 190.0 + extra_w, 40.0, 50.0 + extra_h);
     let (mut x0, mut x1, mut y0, mut y1) = (
@@ -414,7 +416,8 @@ fn chart(
         (t + h - b) / 2.0,
         esc(y_label)
     );
-    for (i, s) in series.iter().enumerate() {
+    let mut row = 0;
+    for s in series {
         let color = PALETTE[s.color % PALETTE.len()];
         let mut d = String::new();
         for (k, &(x, y)) in s
@@ -454,7 +457,11 @@ fn chart(
                 sy(y)
             );
         }
-        let ly = t + 14.0 + 18.0 * i as f64;
+        if s.name.is_empty() {
+            continue;
+        }
+        let ly = t + 14.0 + 18.0 * row as f64;
+        row += 1;
         let lx = w - r + 14.0;
         let _ = writeln!(
             o,
@@ -587,6 +594,10 @@ mod tests {
         let many: Vec<Series> = (0..40).map(|_| s("udds")).collect();
         let (_, h) = size(&line_chart("t", "x", "y", &many));
         assert!(40.0 + 14.0 + 18.0 * 39.0 + 4.0 < h, "{h}");
+        // A series without a name draws its line and takes no legend row.
+        let svg = line_chart("t", "x", "y", &[s("A cabin"), s("")]);
+        assert_eq!(svg.matches("<polyline").count(), 2);
+        assert_eq!(svg.matches("<text x=\"754\"").count(), 1, "{svg}");
         // A name past 48 characters is cut with an ellipsis.
         let huge = "udds+".repeat(20);
         let svg = line_chart("t", "x", "y", &[s(&huge)]);

@@ -66,10 +66,17 @@ pub(super) fn psychrometric(res: &CompareResult) -> (String, String, String) {
             color: 9,
         })
         .collect();
+    // One legend row for the RH family (each line carries its own label): five identical
+    // grey "RH nn %" rows said nothing (userpass10 #24).
     let mut series: Vec<Series> = rh_lines
         .iter()
-        .map(|(rh, pts)| Series {
-            name: format!("RH {:.0} %", rh * 100.0),
+        .enumerate()
+        .map(|(k, (_, pts))| Series {
+            name: if k == 0 {
+                "RH 20–100 % (labelled)".to_string()
+            } else {
+                String::new()
+            },
             points: pts,
             dashed: true,
             color: 9,
@@ -84,13 +91,9 @@ pub(super) fn psychrometric(res: &CompareResult) -> (String, String, String) {
             color: *i,
         });
         if let (Some(a), Some(b)) = (pts.first(), pts.last()) {
-            // Cabin marks carry the variant's name, vent marks the word (the colours and the
-            // legend tell the variants apart); marks on one spot share a label.
-            let text = if *label == "cabin" {
-                format!("{name} cabin")
-            } else {
-                "vent".to_string()
-            };
+            // Every mark names its variant (two bare "vent" labels side by side could not be
+            // told apart, userpass10 #24); marks on one spot share a label.
+            let text = format!("{name} {label}");
             marks.push(Mark {
                 x: a.0,
                 y: a.1,
