@@ -317,7 +317,15 @@ fn the_report_leads_with_what_changed_most() {
     assert!(report.contains("Mechanism: h_out is the film"), "mechanism");
     assert!(report.contains(&format!("c_p = {g:.0} W/K")), "{g}");
     let t = row(&res, "cabin T final, °C");
-    assert!(report.contains(&format!("the cabin air ends {:.2} K cooler", t[0] - t[1])));
+    // The difference of the two values as shown (to 0.01 K), as the sentence gives them.
+    let shown = |x: f64| format!("{x:.2}").parse::<f64>().unwrap();
+    let want = format!(
+        "the cabin air ends {:.2} K cooler ({:.2} against {:.2} °C",
+        shown(t[0]) - shown(t[1]),
+        t[1],
+        t[0]
+    );
+    assert!(report.contains(&want), "{want}");
 }
 
 /// For an auto-mode variant the report shows what the controller ran, not the dashboard's

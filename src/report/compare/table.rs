@@ -180,6 +180,14 @@ pub(super) fn diff(row: &Row, i: usize) -> (String, String) {
     let unit = unit_of(&row.metric);
     let (a, v) = (row.values[0], row.values[i]);
     let d = v - a;
+    // The difference of the values as shown, so that the columns agree (39.8 against 39.9
+    // read "0.0", 25.74 against 25.70 "−0.03"; userpass10 #22); the % stays of the values.
+    let shown = |x: f64| num(x, unit).parse::<f64>().unwrap_or(x);
+    let d_shown = if d.is_finite() {
+        shown(v) - shown(a)
+    } else {
+        d
+    };
     // Nor has a share in % (RH, recirculation: a relative change of a percentage read as
     // points), nor a value whose sign flips (a load that turns from heating to cooling:
     // −220 % says nothing the difference does not).
@@ -194,8 +202,8 @@ pub(super) fn diff(row: &Row, i: usize) -> (String, String) {
     } else {
         "—".into()
     };
-    let ds = num(d, unit);
-    let ds = if d.is_finite() && d > 0.0 && ds != num(0.0, unit) {
+    let ds = num(d_shown, unit);
+    let ds = if d_shown.is_finite() && d_shown > 0.0 && ds != num(0.0, unit) {
         format!("+{ds}")
     } else {
         ds

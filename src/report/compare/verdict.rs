@@ -115,7 +115,10 @@ fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
 
     // 1. What the comparison is for, the larger change first: the cabin air (against how
     //    far A's cabin is from the outside air) and the HVAC's energy (against A's).
-    let dt = sb.t_cabin_final_c - sa.t_cabin_final_c;
+    // The end temperatures' difference as the two are shown (to 0.01 K), so that the text
+    // agrees with itself ("0.03 K cooler (25.70 against 25.74 °C)"; userpass10 #22).
+    let r2 = |x: f64| format!("{x:.2}").parse::<f64>().unwrap_or(x);
+    let dt = r2(sb.t_cabin_final_c) - r2(sa.t_cabin_final_c);
     let dt_mean = sb.t_cabin_mean_c - sa.t_cabin_mean_c;
     let (ea, eb) = (hvac_kj(sa), hvac_kj(sb));
     let ended = |d: f64| {
