@@ -94,8 +94,9 @@ fn table_equals_the_play_a_user_types() {
     let table = compare::table(&res);
     assert!(
         table.contains("B−A")
-            && table.contains("C−A")
-            && table.contains("C = ev: vehicle.powertrain=ev")
+            && table.contains("ev−A")
+            && table.contains("\nev: vehicle.powertrain=ev")
+            && !table.contains("C ev")
             && table.contains("EV range penalty"),
         "{table}"
     );

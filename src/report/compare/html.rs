@@ -144,8 +144,13 @@ pub(super) fn report_html(
     for (i, r) in res.results.iter().enumerate() {
         let _ = write!(o, "<th class=n>{}</th>", html(&label(i, &r.variant.name)));
     }
-    for i in 1..res.results.len() {
-        let _ = write!(o, "<th class=n>{}−A</th><th class=n>%</th>", letter(i));
+    let a = &res.results[0].variant.name;
+    for r in &res.results[1..] {
+        let _ = write!(
+            o,
+            "<th class=n>{}</th><th class=n>%</th>",
+            html(&format!("{}−{a}", r.variant.name))
+        );
     }
     let _ = writeln!(o, "</tr>");
     for row in &res.rows {

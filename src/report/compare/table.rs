@@ -161,16 +161,12 @@ pub(super) fn num(v: f64, unit: &str) -> String {
     }
 }
 
-/// The variants' letters: A (the reference), B, C, …
-pub(super) fn letter(i: usize) -> char {
-    (b'A' + (i as u8).min(25)) as char
-}
-
-/// A variant's column heading: its letter and name ("A base"), or the letter alone when
-/// the name is the letter.
-pub(super) fn label(i: usize, name: &str) -> String {
-    let l = letter(i).to_string();
-    if name == l { l } else { format!("{l} {name}") }
+/// A variant's name where the report shows it: its column, its difference (`B−A`), its
+/// figures and the verdict all use the one name (`--a`/`--b`/`--c`… are named A, B, C; a
+/// `--variant R:…` is R everywhere: it was "C R" in the table, `C−A` beside it, and R in the
+/// figures; userpass10 #23). `i` is kept for the reference's place (0).
+pub(super) fn label(_i: usize, name: &str) -> String {
+    name.to_string()
 }
 
 /// B − A and its percentage of A for a row, as shown. A temperature in °C has no
@@ -226,7 +222,14 @@ pub fn table(res: &CompareResult) -> String {
         .max()
         .unwrap_or(0)
         .max(12);
-    let dw = 12;
+    // Wide enough for the longest "B−A" heading.
+    let a_len = names[0].chars().count();
+    let dw = names[1..]
+        .iter()
+        .map(|n| n.chars().count() + a_len + 3)
+        .max()
+        .unwrap_or(0)
+        .max(12);
     let mut o = String::new();
     if res.interrupted {
         let (at, differ) = res.stops();
@@ -241,8 +244,12 @@ pub fn table(res: &CompareResult) -> String {
         );
     }
     for (i, r) in res.results.iter().enumerate() {
-        let l = label(i, &r.variant.name).replacen(' ', " = ", 1);
-        let _ = writeln!(o, "{l}: {}", sets_text(&r.variant));
+        let _ = writeln!(
+            o,
+            "{}: {}",
+            label(i, &r.variant.name),
+            sets_text(&r.variant)
+        );
     }
     let mw = res
         .rows
@@ -254,8 +261,8 @@ pub fn table(res: &CompareResult) -> String {
     for n in &names {
         let _ = write!(head, "{n:>cw$}");
     }
-    for i in 1..names.len() {
-        let _ = write!(head, "{:>dw$}{:>9}", format!("{}−A", letter(i)), "%");
+    for n in &names[1..] {
+        let _ = write!(head, "{:>dw$}{:>9}", format!("{n}−{}", names[0]), "%");
     }
     let _ = writeln!(o, "{}", head.trim_end());
     for row in &res.rows {
