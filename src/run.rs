@@ -579,7 +579,10 @@ impl<'o> Run<'o> {
         let rows = if plan.out.is_some() || observe.is_some() {
             RowClock::checked("--rate", plan.rate_hz, dt)?
         } else {
-            RowClock::new(plan.rate_hz, dt)
+            // No trace: the rows are the summary's samples, at most one a step (a rate of
+            // 1e17 made the clock count 1e17 rows a simulated second, and the run never
+            // ended; userpass12 #1). The rate itself was checked positive by the caller.
+            RowClock::new(plan.rate_hz.min(1.0 / dt), dt)
         };
         let conditions = crate::output::summary::conditions(&plan.cfg);
         let engine = Engine::new(plan.cfg, plan.cycle)?;

@@ -770,3 +770,36 @@ fn boiling_cabin_air_is_refused_before_the_run() {
     );
     assert!(!d.join("s.json").exists() && !d.join("t.csv").exists());
 }
+
+/// userpass12 #1: `play --rate 1e17` without a trace never ended (the row clock counted 1e17
+/// rows a simulated second) and a signal then left a 0-byte summary. Without a trace the rate
+/// is at most a row a step: the run ends, with the summary of the default rate.
+#[test]
+fn a_huge_rate_without_a_trace_ends_with_the_same_summary() {
+    let d = tmp("huge-rate");
+    let summary = |rate: &str, name: &str| {
+        let o = cabin(
+            &d,
+            &[
+                "play",
+                "-q",
+                "--cycle",
+                "us06",
+                "--rate",
+                rate,
+                "--summary",
+                name,
+            ],
+        );
+        no_panic(&o);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s = fs::read_to_string(d.join(name)).unwrap();
+        // The wall time is the only field that may differ.
+        s.lines()
+            .filter(|l| !l.contains("\"wall_s\""))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(summary("1e17", "a.json"), summary("1", "b.json"));
+    let _ = fs::remove_dir_all(&d);
+}
