@@ -1,7 +1,7 @@
-//! Stopping a run on a signal: SIGINT (Ctrl-C), SIGTERM and SIGHUP (a closed terminal, an SSH
-//! drop) set a flag the run loops poll, so they end cleanly with their outputs flushed and
-//! marked; the exit status then says which signal it was (128 + its number, the shell's
-//! convention: 130, 143, 129). A second signal does not cut the clean-up short (a hang-up is
+//! Stopping a run on a signal: SIGINT (Ctrl-C), SIGTERM, SIGHUP (a closed terminal, an SSH
+//! drop) and SIGQUIT (`kill -3`, which some supervisors send) set a flag the run loops poll,
+//! so they end cleanly with their outputs flushed and marked; the exit status then says which
+//! signal it was (128 + its number, the shell's convention: 130, 143, 129, 131). A second signal does not cut the clean-up short (a hang-up is
 //! often followed by a SIGTERM, and the flush is what keeps the work).
 //!
 //! A headless command ([`Stop::headless`]) also stops where no loop polls the flag: while it
@@ -15,13 +15,20 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 #[cfg(unix)]
-use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
+#[cfg(not(unix))]
+const SIGQUIT: i32 = 3;
 #[cfg(not(unix))]
 const SIGINT: i32 = 2;
 #[cfg(not(unix))]
 const SIGTERM: i32 = 15;
 #[cfg(not(unix))]
 const SIGHUP: i32 = 1;
+
+/// The signals that stop a run cleanly (SIGQUIT's default, a core dump with the terminal in
+/// the TUI's raw mode and the trace and recording lost, was no way to end; userpass12 #4).
+#[cfg(unix)]
+const STOPPING: [i32; 4] = [SIGINT, SIGTERM, SIGHUP, SIGQUIT];
 
 /// The stop flag and the signal that set it.
 #[derive(Debug, Clone, Default)]
@@ -36,12 +43,12 @@ impl Stop {
         Stop::default()
     }
 
-    /// A flag SIGINT, SIGTERM and SIGHUP set. Registration failing (no signals on this
+    /// A flag SIGINT, SIGTERM, SIGHUP and SIGQUIT set. Registration failing (no signals on this
     /// platform) leaves a flag that only [`Stop::request`] sets.
     pub fn on_signals() -> Stop {
         let s = Stop::default();
         #[cfg(unix)]
-        for sig in [SIGINT, SIGTERM, SIGHUP] {
+        for sig in STOPPING {
             let _ = signal_hook::flag::register_usize(sig, Arc::clone(&s.signal), sig as usize);
             let _ = signal_hook::flag::register(sig, Arc::clone(&s.flag));
         }
@@ -55,11 +62,11 @@ impl Stop {
     pub fn headless() -> Stop {
         let s = Stop::on_signals();
         #[cfg(unix)]
-        for sig in [SIGINT, SIGTERM, SIGHUP] {
+        for sig in STOPPING {
             let _ = signal_hook::flag::register(sig, Arc::clone(&SIGNALLED));
         }
         #[cfg(unix)]
-        if let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
+        if let Ok(mut signals) = signal_hook::iterator::Signals::new(STOPPING) {
             let _ = std::thread::Builder::new()
                 .name("stop".into())
                 .spawn(move || {
@@ -116,6 +123,7 @@ impl Stop {
             Some(SIGTERM) => "SIGTERM",
             Some(SIGHUP) => "SIGHUP",
             Some(SIGINT) => "SIGINT",
+            Some(SIGQUIT) => "SIGQUIT",
             _ => "a stop request",
         }
     }

@@ -200,11 +200,11 @@ fn runaway_numbers_are_refused() {
     }
 }
 
-/// Ctrl-C, SIGTERM and SIGHUP stop `play`, each with its own status, keeping whole rows; the
-/// summary says it covers a part only.
+/// Ctrl-C, SIGTERM, SIGHUP and SIGQUIT stop `play`, each with its own status, keeping whole
+/// rows; the summary says it covers a part only (SIGQUIT's default lost both; userpass12 #4).
 #[test]
 fn play_stops_on_sigint_sigterm_and_sighup() {
-    for (sig, code) in [("INT", 130), ("TERM", 143), ("HUP", 129)] {
+    for (sig, code) in [("INT", 130), ("TERM", 143), ("HUP", 129), ("QUIT", 131)] {
         let d = tmp(&format!("play-{sig}"));
         let child = command(
             &d,
