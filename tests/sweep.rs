@@ -629,3 +629,43 @@ fn sweep_plot_refuses_a_name_that_is_not_svg() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A shard with a result that is not a finite number (edited, or damaged) is refused by the
+/// merge and by a resume, naming its file, line and column: a run never writes one, and
+/// they passed a `NaN` on with exit 0 (userpass12 #5).
+#[test]
+fn a_merge_or_resume_refuses_a_result_that_is_not_finite() {
+    let d = common::tmp("nan-merge");
+    let mut files = Vec::new();
+    for i in 0..2 {
+        let mut s = small(&d);
+        s.shard = format!("{i}/2").parse().unwrap();
+        let f = d.join(format!("s{i}.csv"));
+        s.out = Some(f.clone());
+        sweep::run(&s).unwrap();
+        files.push(f);
+    }
+    let good = std::fs::read_to_string(&files[0]).unwrap();
+    let head: Vec<&str> = good.lines().next().unwrap().split(',').collect();
+    let col = head.iter().position(|c| *c == "t_cabin_final_c").unwrap();
+    for bad in ["NaN", "inf", "-inf"] {
+        let mut lines: Vec<String> = good.lines().map(String::from).collect();
+        let mut f: Vec<String> = lines[2].split(',').map(String::from).collect();
+        f[col] = bad.into();
+        lines[2] = f.join(",");
+        std::fs::write(&files[0], lines.join("\n") + "\n").unwrap();
+        let e = shard::merge(&files, &d.join("m.csv")).unwrap_err();
+        let at = format!("{}:3: field `t_cabin_final_c` is {bad}", files[0].display());
+        assert!(e.contains(&at), "{e}");
+        assert!(!d.join("m.csv").exists(), "nothing merged");
+        let mut s = small(&d);
+        s.shard = "0/2".parse().unwrap();
+        s.out = Some(files[0].clone());
+        let e = sweep::run(&s).err().unwrap();
+        assert!(e.contains(":3: field `t_cabin_final_c`"), "{e}");
+    }
+    // The file as the run wrote it merges.
+    std::fs::write(&files[0], &good).unwrap();
+    assert_eq!(shard::merge(&files, &d.join("m.csv")).unwrap().rows, 12);
+    let _ = std::fs::remove_dir_all(&d);
+}

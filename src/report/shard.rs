@@ -137,6 +137,29 @@ fn whole_row(text: &str, cols: usize) -> Option<RowId> {
         .and_then(|f| row_id(&f))
 }
 
+/// The first field of a row, past its run, cycle and climate, that reads as a number but is
+/// not a finite one, with its column's name: a run never writes one (a run whose state is not
+/// finite stops with an error), so a merge or a resume that met one would pass on a NaN with
+/// exit 0 (userpass12 #5: `NaN`, `inf` edited into a shard were merged).
+fn not_finite(text: &str, header: &str) -> Option<(String, String)> {
+    let (fields, names) = (rfc4180::split(text)?, rfc4180::split(header)?);
+    let end = fields.len().saturating_sub(ID_COLUMNS.len());
+    (3..end).find_map(|i| {
+        let v = fields[i].trim();
+        v.parse::<f64>()
+            .ok()
+            .filter(|x| !x.is_finite())
+            .map(|_| (names.get(i).cloned().unwrap_or_default(), v.to_string()))
+    })
+}
+
+/// The error for a row with a field [`not_finite`] found.
+fn not_finite_error(at: &str, (col, v): (String, String)) -> String {
+    format!(
+        "{at}: field `{col}` is {v}: a run writes only finite numbers (an edited or damaged file?)"
+    )
+}
+
 /// A header is a sweep's: `run` first and the identity columns last; its column count.
 fn sweep_header(h: &str) -> Option<usize> {
     let cols = rfc4180::split(h)?;
@@ -194,6 +217,9 @@ pub fn resume(p: &Path, grid: &str, runs: usize, shard: Shard) -> Result<Resume,
         } else {
             let id = whole_row(text, cols)
                 .ok_or_else(|| format!("--out {shown}:{n}: not a whole sweep row"))?;
+            if let Some(bad) = out.header.as_deref().and_then(|h| not_finite(text, h)) {
+                return Err(not_finite_error(&format!("--out {shown}:{n}"), bad));
+            }
             if id.grid != grid || id.runs != runs || id.shard != shard {
                 return Err(format!(
                     "--out {shown}:{n}: a row of another sweep (grid {}, {} runs, shard {}; \
@@ -325,6 +351,9 @@ impl<'a> Merging<'a> {
             let (at, l) = (rec.line, rec.text);
             let id = whole_row(&l, cols)
                 .ok_or_else(|| format!("{shown}:{at}: not a whole sweep row"))?;
+            if let Some(bad) = not_finite(&l, &h) {
+                return Err(not_finite_error(&format!("{shown}:{at}"), bad));
+            }
             self.row(id, l, p, at)?;
         }
         Ok(())
