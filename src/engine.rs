@@ -405,6 +405,11 @@ impl Outside {
 }
 
 impl Engine {
+    /// The weather file's records the run reads, when it has one.
+    pub fn weather(&self) -> Option<&Weather> {
+        self.outside.as_ref().map(|o| &*o.weather)
+    }
+
     pub fn new(run: impl Into<RunParams>, cycle: Cycle) -> Result<Engine, String> {
         let mut run = run.into();
         run.validate()?;

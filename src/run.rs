@@ -585,6 +585,7 @@ impl<'o> Run<'o> {
             RowClock::new(plan.rate_hz.min(1.0 / dt), dt)
         };
         let conditions = crate::output::summary::conditions(&plan.cfg);
+        let weather_file = plan.cfg.weather.file.clone();
         let engine = Engine::new(plan.cfg, plan.cycle)?;
         // Opened now, written at the end: a missing directory or a read-only file fails here.
         let summary_file = match &plan.summary {
@@ -602,7 +603,25 @@ impl<'o> Run<'o> {
         }
         let progress =
             plan.progress && std::io::stderr().is_terminal() && engine.end_s() / dt > 2e5;
-        Ok(Run {
+        // What the weather file left missing (its format's missing codes, empty fields) and
+        // the run reads as filled: said, not taken silently (userpass12 #6).
+        let filled: Vec<String> = engine
+            .weather()
+            .map(|w| {
+                w.filled
+                    .iter()
+                    .map(|(field, n)| {
+                        format!(
+                            "weather.file {}: {field}: {n} hour{} missing (empty, or at the \
+                             format's missing code), filled (docs/weather.md)",
+                            weather_file,
+                            if *n == 1 { "" } else { "s" }
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let mut run = Run {
             engine,
             plan_script: plan.script,
             script_name: plan.script_name,
@@ -633,7 +652,11 @@ impl<'o> Run<'o> {
             start: Instant::now(),
             interrupted: false,
             failure: None,
-        })
+        };
+        for f in filled {
+            run.note(f);
+        }
+        Ok(run)
     }
 
     /// The engine, to read (its model, signals, totals).

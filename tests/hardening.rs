@@ -803,3 +803,55 @@ fn a_huge_rate_without_a_trace_ends_with_the_same_summary() {
     assert_eq!(summary("1e17", "a.json"), summary("1", "b.json"));
     let _ = fs::remove_dir_all(&d);
 }
+
+/// userpass12 #6: values the EPW dictionary reads as missing (at or above a field's missing
+/// code, or empty) were filled without a word; the run now says which field and how many
+/// hours. The shipped file, complete, says nothing.
+#[test]
+fn filled_weather_hours_are_said() {
+    let d = tmp("weather-filled");
+    let run = |file: &str| {
+        let o = cabin(
+            &d,
+            &[
+                "play",
+                "--cycle",
+                "us06",
+                "-q",
+                "--weather",
+                file,
+                "--start",
+                "06-16T16:30",
+            ],
+        );
+        no_panic(&o);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stderr(&o)
+    };
+    let shipped = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/cycles/weather/USA_IL_Chicago-OHare.Intl.AP.725300_TMY3.epw"
+    );
+    assert!(!run(shipped).contains("warning"), "{}", run(shipped));
+    // Three hours' dry bulb at 100 (the code is 99.9), one wind speed empty.
+    let text = fs::read_to_string(shipped).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    for (line, field, value) in [
+        (4008, 6, "100"),
+        (4009, 6, "1e308"),
+        (4010, 6, "99.9"),
+        (5000, 21, ""),
+    ] {
+        let mut f: Vec<String> = lines[line].split(',').map(String::from).collect();
+        f[field] = value.into();
+        lines[line] = f.join(",");
+    }
+    fs::write(d.join("gaps.epw"), lines.join("\n")).unwrap();
+    let e = run("gaps.epw");
+    assert!(
+        e.contains("weather.file gaps.epw: Dry Bulb Temperature: 3 hours missing"),
+        "{e}"
+    );
+    assert!(e.contains("Wind Speed: 1 hour missing"), "{e}");
+    let _ = fs::remove_dir_all(&d);
+}
