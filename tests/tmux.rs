@@ -363,3 +363,41 @@ fn a_hang_up_with_the_terminal_still_there_restores_it() {
     assert!(!err.contains("panicked"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A stop from outside (`kill -TSTP`, then the shell's `fg`): the shell gets its terminal back
+/// while the workbench is stopped, and `fg` gives the workbench its screen and its raw keys
+/// again (a single `a` turns the AC off, no Enter needed). It came back in line mode, keys
+/// echoed over a half-drawn screen (userpass12 #3).
+#[test]
+fn a_stop_and_fg_give_the_terminal_back_and_take_it_again() {
+    let t = Tmux::new("jobs", "bash --norc --noprofile -i");
+    t.wait("a prompt", |s| !s.trim().is_empty());
+    // (A list's rest is dropped when its job stops, so no `; echo` after it.)
+    t.keys(&format!(
+        "cd {} && {} tui --cycle udds",
+        env!("CARGO_MANIFEST_DIR"),
+        bin()
+    ));
+    t.keys("Enter");
+    t.wait("the workbench", |s| {
+        s.contains("heat balance") && s.contains("running")
+    });
+    let pid = t.cabin_pid();
+    Command::new("kill").args(["-TSTP", &pid]).status().unwrap();
+    t.wait("the shell's job stopped", |s| s.contains("Stopped"));
+    assert_eq!(t.format("#{alternate_on}"), "0", "alternate screen left");
+    t.keys("fg");
+    t.keys("Enter");
+    t.wait("the workbench again", |s| {
+        s.contains("heat balance") && s.contains("AC         on")
+    });
+    assert_eq!(t.format("#{alternate_on}"), "1");
+    t.keys("a");
+    t.wait("AC off from one key", |s| s.contains("AC         off"));
+    t.keys("q");
+    t.wait("the exit", |s| !s.contains("heat balance"));
+    assert_eq!(t.format("#{alternate_on}"), "0");
+    t.keys("echo CABIN-EXITED-$?");
+    t.keys("Enter");
+    t.wait("the status", |s| s.contains("CABIN-EXITED-0"));
+}

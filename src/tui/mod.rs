@@ -233,6 +233,62 @@ fn init_terminal() -> std::io::Result<ratatui::DefaultTerminal> {
     ratatui::Terminal::new(ratatui::backend::CrosstermBackend::new(std::io::stdout()))
 }
 
+/// A stop of the process from outside (SIGTSTP, or SIGSTOP and then SIGCONT: `kill -TSTP`,
+/// a job control `fg`): the terminal is handed back in its normal modes while stopped and
+/// taken again on resuming. Left to their defaults the shell got a terminal in raw mode on
+/// the alternate screen, and `fg` gave the workbench back one in line mode, echoing keys over
+/// a half-drawn screen (userpass12 #3). Ctrl-Z pressed in the workbench is a key (raw mode
+/// sends no signal for it) and does nothing.
+#[derive(Default)]
+struct JobControl {
+    suspend: std::sync::Arc<AtomicBool>,
+    resumed: std::sync::Arc<AtomicBool>,
+}
+
+impl JobControl {
+    fn on_signals() -> JobControl {
+        let j = JobControl::default();
+        #[cfg(unix)]
+        {
+            use signal_hook::consts::{SIGCONT, SIGTSTP};
+            let _ = signal_hook::flag::register(SIGTSTP, std::sync::Arc::clone(&j.suspend));
+            let _ = signal_hook::flag::register(SIGCONT, std::sync::Arc::clone(&j.resumed));
+        }
+        j
+    }
+
+    /// Stop (the terminal left first) when asked to; take the terminal again after a stop,
+    /// ours or one from outside, and have the next draw paint the whole screen. Returns
+    /// whether anything was done (the screen is then to be drawn).
+    fn serve(&self, terminal: &mut ratatui::DefaultTerminal) -> std::io::Result<bool> {
+        use ratatui::crossterm::{cursor, execute, terminal as term};
+        let mut acted = false;
+        if self.suspend.swap(false, Ordering::SeqCst) {
+            let _ = execute!(std::io::stdout(), term::LeaveAlternateScreen, cursor::Show);
+            let _ = term::disable_raw_mode();
+            #[cfg(unix)]
+            let _ = signal_hook::low_level::raise(signal_hook::consts::SIGSTOP);
+            // Here again after the SIGCONT that resumed us.
+            self.resumed.store(true, Ordering::SeqCst);
+            acted = true;
+        }
+        if self.resumed.swap(false, Ordering::SeqCst) {
+            term::enable_raw_mode()?;
+            execute!(
+                std::io::stdout(),
+                term::EnterAlternateScreen,
+                cursor::Hide,
+                term::Clear(term::ClearType::All)
+            )?;
+            // A full repaint without `terminal.clear()` (its cursor query races the event
+            // thread): the buffer the next frame is compared with is emptied.
+            terminal.swap_buffers();
+            acted = true;
+        }
+        Ok(acted)
+    }
+}
+
 /// How the event loop ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Ended {
@@ -259,6 +315,7 @@ fn event_loop(
             }
         }
     });
+    let jobs = JobControl::on_signals();
     let mut last = Instant::now();
     let mut last_draw = Instant::now() - FRAME;
     // Frames tick at FRAME intervals; between them the loop sleeps in `poll`.
@@ -267,6 +324,11 @@ fn event_loop(
         // A signal is seen before the next draw: after a hang-up nothing more is drawn.
         if stop.load(Ordering::Relaxed) {
             return Ok(Ended::Quit);
+        }
+        match jobs.serve(terminal) {
+            Ok(true) => app.dirty = true,
+            Ok(false) => {}
+            Err(_) => return Ok(Ended::TerminalGone),
         }
         if app.dirty && last_draw.elapsed() >= FRAME {
             // A terminal that cannot be drawn on is gone (a hang-up the signal has not
