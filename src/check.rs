@@ -11,8 +11,18 @@ pub fn check_range(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!(
-            "{key} = {v} is out of range (allowed {lo} to {hi})"
+            "{key} = {} is out of range (allowed {lo} to {hi})",
+            shown(v)
         ))
+    }
+}
+
+/// A field's text for a message: its first 40 characters and `…` when it is longer (a 5 MB
+/// field was echoed whole; userpass12 #8).
+pub fn excerpt(s: &str) -> String {
+    match s.char_indices().nth(40) {
+        Some((i, _)) => format!("{}…", &s[..i]),
+        None => s.to_string(),
     }
 }
 

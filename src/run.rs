@@ -418,7 +418,7 @@ impl Plan {
                 "warning: {script_name}: line {}: this change (time_s = {}) is after the cycle's end \
                  ({} s); changes from there on are never applied",
                 e.line,
-                e.time_s,
+                crate::check::shown(e.time_s),
                 crate::check::rounded(cycle.duration_s())
             ));
         }

@@ -269,8 +269,9 @@ impl<P> Schema<P> {
             format!(": {why}")
         };
         format!(
-            "{} = {v} is out of range (allowed {} to {}){why}",
+            "{} = {} is out of range (allowed {} to {}){why}",
             s.key,
+            crate::check::shown(v),
             show(lo),
             show(hi)
         )

@@ -855,3 +855,23 @@ fn filled_weather_hours_are_said() {
     assert!(e.contains("Wind Speed: 1 hour missing"), "{e}");
     let _ = fs::remove_dir_all(&d);
 }
+
+/// userpass12 #8: a message echoes a field's first 40 characters, not a 5 MB one, and a
+/// huge number in its exponent form, not 309 digits.
+#[test]
+fn messages_echo_an_excerpt_of_a_huge_value() {
+    let d = tmp("excerpt");
+    let long = "1".repeat(100_000);
+    fs::write(
+        d.join("h.csv"),
+        format!("time_s,speed_mps\n0,0\n1,{long}\n"),
+    )
+    .unwrap();
+    let o = cabin(&d, &["play", "-q", "--cycle", "h.csv"]);
+    fails_with(&o, &["h.csv: line 3: column `speed_mps`", "…"]);
+    assert!(stderr(&o).len() < 300, "{} bytes", stderr(&o).len());
+    fs::write(d.join("c.toml"), "[ambient]\nt_c = 1e308\n").unwrap();
+    let o = cabin(&d, &["play", "-q", "--cycle", "udds", "--config", "c.toml"]);
+    fails_with(&o, &["c.toml: line 2: ambient.t_c = 1e308 is out of range"]);
+    let _ = fs::remove_dir_all(&d);
+}

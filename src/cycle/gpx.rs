@@ -358,10 +358,12 @@ impl<'t> Reading<'t> {
                 }
                 (Field::Time, Some((p, _))) => {
                     self.got_time = true;
-                    p.time_s =
-                        Some(iso8601_s(s).map_err(|why| {
-                            err(Some(line), format!("<time> `{}` {why}", short(s)))
-                        })?);
+                    p.time_s = Some(iso8601_s(s).map_err(|why| {
+                        err(
+                            Some(line),
+                            format!("<time> `{}` {why}", crate::check::excerpt(s)),
+                        )
+                    })?);
                 }
                 (Field::Name, _) => {
                     self.name = Some(s.chars().take(MAX_NAME_CHARS).collect());
@@ -402,11 +404,17 @@ fn coord(attrs: &xml::Attrs, attr: &str, lim: f64, ln: usize) -> Result<f64, Cyc
         Ok(x) if x.is_finite() && x.abs() <= lim => Ok(x),
         Ok(x) => Err(err(
             Some(ln),
-            format!("<trkpt> {attr} = {x} is out of range (allowed -{lim} to {lim})"),
+            format!(
+                "<trkpt> {attr} = {} is out of range (allowed -{lim} to {lim})",
+                crate::check::shown(x)
+            ),
         )),
         Err(_) => Err(err(
             Some(ln),
-            format!("<trkpt> {attr} = `{s}` is not a number"),
+            format!(
+                "<trkpt> {attr} = `{}` is not a number",
+                crate::check::excerpt(&s)
+            ),
         )),
     }
 }
@@ -417,11 +425,14 @@ fn elevation_m(s: &str, line: usize) -> Result<f64, CycleError> {
         Ok(x) if x.is_finite() && (-500.0..=9000.0).contains(&x) => Ok(x),
         Ok(x) => Err(err(
             Some(line),
-            format!("<ele> {x} m is out of range (allowed -500 to 9000)"),
+            format!(
+                "<ele> {} m is out of range (allowed -500 to 9000)",
+                crate::check::shown(x)
+            ),
         )),
         Err(_) => Err(err(
             Some(line),
-            format!("<ele> `{}` is not a number", short(s)),
+            format!("<ele> `{}` is not a number", crate::check::excerpt(s)),
         )),
     }
 }
@@ -444,13 +455,6 @@ fn push_segment(
 }
 
 /// A value as a message quotes it: cut after 40 characters.
-fn short(s: &str) -> String {
-    match s.char_indices().nth(40) {
-        Some((i, _)) => format!("{}…", &s[..i]),
-        None => s.to_string(),
-    }
-}
-
 /// Days in a month of the proleptic Gregorian calendar.
 fn days_in_month(y: i64, mo: i64) -> i64 {
     match mo {
@@ -1033,7 +1037,7 @@ pub fn decode(bytes: &[u8]) -> Result<std::borrow::Cow<'_, str>, CycleError> {
                 Some(1),
                 format!(
                     "encoding `{}` is not read: save the file as UTF-8 (or ISO-8859-1)",
-                    short(encoding.as_deref().unwrap_or(""))
+                    crate::check::excerpt(encoding.as_deref().unwrap_or(""))
                 ),
             ));
         }

@@ -311,14 +311,18 @@ impl Rows {
         }
         let num = |i: usize| -> Result<f64, CycleError> {
             let s = fields[i].trim().trim_matches('"');
-            let x: f64 = s
-                .parse()
-                .map_err(|_| err(Some(ln), Some(&names[i]), format!("`{s}` is not a number")))?;
+            let x: f64 = s.parse().map_err(|_| {
+                err(
+                    Some(ln),
+                    Some(&names[i]),
+                    format!("`{}` is not a number", crate::check::excerpt(s)),
+                )
+            })?;
             if !x.is_finite() {
                 return Err(err(
                     Some(ln),
                     Some(&names[i]),
-                    format!("`{s}` is not a finite number"),
+                    format!("`{}` is not a finite number", crate::check::excerpt(s)),
                 ));
             }
             Ok(x)
@@ -576,14 +580,17 @@ fn epa_row(line: &str, ln: usize, unit: &str) -> Result<(f64, f64), CycleError> 
             err(
                 Some(ln),
                 Some(field),
-                format!("`{}` is not a number", s.trim()),
+                format!("`{}` is not a number", crate::check::excerpt(s.trim())),
             )
         })?;
         if !x.is_finite() {
             return Err(err(
                 Some(ln),
                 Some(field),
-                format!("`{}` is not a finite number", s.trim()),
+                format!(
+                    "`{}` is not a finite number",
+                    crate::check::excerpt(s.trim())
+                ),
             ));
         }
         Ok(x)

@@ -817,7 +817,7 @@ pub(crate) fn number(file: &str, line: usize, field: &str, s: &str) -> Result<f6
             if t.is_empty() {
                 "empty: expected a number".to_string()
             } else {
-                format!("`{t}` is not a number")
+                format!("`{}` is not a number", crate::check::excerpt(t))
             },
         )),
     }
@@ -857,7 +857,10 @@ pub(crate) fn in_range_why(
             file,
             Some(line),
             Some(field),
-            format!("{x} is out of range (allowed {lo} to {hi}){why}"),
+            format!(
+                "{} is out of range (allowed {lo} to {hi}){why}",
+                crate::check::shown(x)
+            ),
         ))
     }
 }

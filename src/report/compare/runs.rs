@@ -199,7 +199,8 @@ fn variant_configs(opts: &CompareOptions) -> Result<Built, String> {
 fn probe_times(opts: &CompareOptions, dur: f64) -> Vec<f64> {
     for t in opts.at_s.iter().filter(|t| **t > dur) {
         crate::output::stdio::warn(&format!(
-            "warning: --at {t}: after the cycle's end ({} s), no row for it",
+            "warning: --at {}: after the cycle's end ({} s), no row for it",
+            crate::check::shown(*t),
             crate::check::rounded(dur)
         ));
     }
