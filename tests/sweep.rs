@@ -525,6 +525,18 @@ fn a_grid_key_given_twice_is_refused() {
     );
     common::fails_with(&o, &["`ambient.t_c` given twice"]);
     assert!(o.stdout.is_empty());
+    // A value twice in one --grid (userpass12 #13: run twice, unsaid), as written or as the
+    // same number.
+    for (grid, want) in [
+        (
+            "hvac.ac=true,false,true",
+            "the value true is given twice: its runs would run twice",
+        ),
+        ("ambient.t_c=1,2,1.0", "the value 1 is given twice (as 1.0)"),
+    ] {
+        let o = common::cabin(&d, &["sweep", "--cycle", "lap", "--grid", grid, "-q"]);
+        common::fails_with(&o, &[want]);
+    }
     let w = "cycles/weather/723170TYA.CSV";
     let o = common::cabin(
         Path::new(env!("CARGO_MANIFEST_DIR")),

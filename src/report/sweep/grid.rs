@@ -27,6 +27,23 @@ pub fn parse_grid(spec: &str) -> Result<(String, Vec<String>), String> {
     if k.trim().is_empty() || values.is_empty() {
         return Err(format!("--grid {spec}: expected KEY=V1,V2,..."));
     }
+    // A value given twice (as written, or as the same number: 1 and 1.0) would run each of
+    // its runs twice, unsaid (userpass12 #13); the same key in two --grids is refused too.
+    let same = |a: &str, b: &str| {
+        a == b || matches!((a.parse::<f64>(), b.parse::<f64>()), (Ok(x), Ok(y)) if x == y)
+    };
+    for (i, a) in values.iter().enumerate() {
+        if let Some(b) = values[i + 1..].iter().find(|b| same(a, b)) {
+            let again = if a == b {
+                String::new()
+            } else {
+                format!(" (as {b})")
+            };
+            return Err(format!(
+                "--grid {spec}: the value {a} is given twice{again}: its runs would run twice"
+            ));
+        }
+    }
     Ok((k.trim().to_string(), values))
 }
 
