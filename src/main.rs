@@ -57,11 +57,19 @@ fn main() -> ExitCode {
     cabin::output::stdio::guard_standard_streams();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        // `--help` and `--version` print to standard output: closed, that is a write error.
-        Err(e) if e.use_stderr() || !cabin::output::stdio::stdout_closed() => e.exit(),
-        Err(_) => {
-            warn("error: write error: standard output: Bad file descriptor (os error 9)");
-            return ExitCode::from(2);
+        // `--help` and `--version` print to standard output: closed, full or a pipe no one
+        // reads, that is a write error as for every other output (clap's own print ignored
+        // it and exited 0; userpass12 #11). A terminal gets clap's colours.
+        Err(e) if e.use_stderr() => e.exit(),
+        Err(e) if std::io::IsTerminal::is_terminal(&std::io::stdout()) => e.exit(),
+        Err(e) => {
+            return match cabin::output::stdio::print(&e.render().to_string()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(err) => {
+                    warn(&format!("error: write error: standard output: {err}"));
+                    ExitCode::from(2)
+                }
+            };
         }
     };
     let result = match cli.cmd {

@@ -69,7 +69,14 @@ fn a_closed_pipe_is_a_write_error() {
 #[cfg(target_os = "linux")]
 fn a_full_disk_is_an_error() {
     let d = tmp("full");
-    for args in [&["cycles", "--json"][..], &["play", "--cycle", "us06"]] {
+    // `--help` and `--version` too (they exited 0 silently; userpass12 #11).
+    for args in [
+        &["cycles", "--json"][..],
+        &["play", "--cycle", "us06"],
+        &["--help"],
+        &["play", "--help"],
+        &["--version"],
+    ] {
         let o = command(&d, args)
             .stdout(fs::File::create("/dev/full").unwrap())
             .output()
