@@ -137,13 +137,35 @@ struct Phase {
     handled: bool,
     /// Each temporary file and the file it becomes.
     writing: Vec<(PathBuf, PathBuf)>,
+    /// What the command is doing where no loop polls (for the message), if it said.
+    doing: Option<&'static str>,
 }
 
 static PHASE: Mutex<Phase> = Mutex::new(Phase {
     watchers: 0,
     handled: false,
     writing: Vec::new(),
+    doing: None,
 });
+
+/// Say what the command does from now until the [`Doing`] is dropped, for the message of a
+/// signal that ends it there ("stopped by SIGINT during the procedure's runs …": it said
+/// "before the run, or after it" of a procedure stopped in the middle of its runs;
+/// userpass12 #7).
+pub fn doing(what: &'static str) -> Doing {
+    phase().doing = Some(what);
+    Doing(())
+}
+
+/// See [`doing`].
+#[must_use = "the phase is said only while this is held"]
+pub struct Doing(());
+
+impl Drop for Doing {
+    fn drop(&mut self) {
+        phase().doing = None;
+    }
+}
 
 /// Set by the signal handler itself, at the instant a signal comes (the thread that acts on
 /// it may run much later on a loaded machine).
@@ -273,7 +295,10 @@ fn exit_now(p: MutexGuard<'static, Phase>, sig: i32, late: bool) -> ! {
                  may be incomplete",
                 CLEAN_UP_S.as_secs()
             ),
-            None => "before the run, or after it: no file was being written".into(),
+            None => match p.doing {
+                Some(what) => format!("during {what}"),
+                None => "before the run, or after it: no file was being written".into(),
+            },
         };
         crate::output::stdio::warn(&format!("stopped by {} {what}", s.describe()));
     }

@@ -347,3 +347,34 @@ fn sigint_while_compare_writes_its_report_finishes_the_set() {
     assert!(html.contains("src=\"psychrometric.svg\""), "{html}");
     let _ = fs::remove_dir_all(&d);
 }
+
+/// A procedure stopped during its runs says so (it said "before the run, or after it"), with
+/// its status, and writes no report (userpass12 #7).
+#[test]
+fn sigint_during_a_procedure_s_runs_says_where_it_stopped() {
+    let d = tmp("procedure-stop");
+    // A fine step: seconds of runs, so that the signal comes during them.
+    let mut child = spawn(
+        &d,
+        &[
+            "procedure",
+            "ac17",
+            "--set",
+            "sim.dt_s=0.001",
+            "--json",
+            "p.json",
+        ],
+    );
+    wait_ready(&mut child);
+    std::thread::sleep(Duration::from_millis(800));
+    signal(&child, "INT");
+    let o = ended_within(child, 10, "procedure");
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("stopped by SIGINT during the procedure's two runs"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!d.join("p.json").exists());
+}

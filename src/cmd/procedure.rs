@@ -34,7 +34,12 @@ pub fn run(a: ProcedureArgs) -> Result<ExitCode, Fail> {
             .collect();
         crate::output::paths::check(&inputs, &[("--json", path.as_path())])?;
     }
+    let runs = crate::stop::doing(
+        "the procedure's two runs (AC on, AC off): the report and --json are written only \
+         when both have ended",
+    );
     let r = crate::procedure::run_procedure(&a.name, &cfg.config, &cfg.sets)?;
+    drop(runs);
     if let Some(path) = a.json {
         let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
         crate::output::paths::write_whole("--json", &path, |w| {
