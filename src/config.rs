@@ -651,6 +651,25 @@ fn suggest(base: &Table, key: &str) -> String {
     };
     // The near miss first, as a script's error gives it (`hvac.recric` → `hvac.recirc`).
     let leaf = key.rsplit_once('.').map_or(key, |(_, l)| l);
+    // A section given a value (`ambient = 5`) is not a misspelt key: "did you mean
+    // `ambient`?" named the key itself (userpass12 #9).
+    if cur.get(leaf).is_some_and(Value::is_table) {
+        let full = if section.is_empty() {
+            leaf.to_string()
+        } else {
+            format!("{section}.{leaf}")
+        };
+        return format!(
+            "; `{full}` is a section (`[{full}]`), not a value: give its keys, e.g. `{full}.{}`",
+            cur[leaf]
+                .as_table()
+                .and_then(|t| t
+                    .iter()
+                    .find(|(_, v)| !v.is_table())
+                    .map(|(k, _)| k.clone()))
+                .unwrap_or_default()
+        );
+    }
     let mean = crate::cli::nearest(leaf, names.iter().map(String::as_str))
         .map(|n| {
             let full = if section.is_empty() {
@@ -951,6 +970,20 @@ mod plain_errors {
         b.file_text("c.toml", "[ambiant]\nt_c = 35\n").unwrap();
         let e = b.build().unwrap_err();
         assert!(e.contains("did you mean `[ambient]`"), "{e}");
+    }
+
+    /// A section given a value (`ambient = 5`) is said to be a section, not "did you mean
+    /// `ambient`?" (userpass12 #9).
+    #[test]
+    fn a_section_given_a_value_is_named_a_section() {
+        let mut b = super::ConfigBuilder::new();
+        b.file_text("c.toml", "ambient = 5\n").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(
+            e.contains("`ambient` is a section (`[ambient]`), not a value"),
+            "{e}"
+        );
+        assert!(!e.contains("did you mean `ambient`"), "{e}");
     }
 
     #[test]

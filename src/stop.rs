@@ -346,6 +346,7 @@ mod tests {
             watchers,
             handled,
             writing: vec![(PathBuf::from("s.tmp"), PathBuf::from("s.json"))],
+            doing: None,
         };
         assert_eq!(on_signal(&at(1, false)), OnSignal::Deadline);
         assert_eq!(on_signal(&at(2, true)), OnSignal::Deadline);
