@@ -89,7 +89,7 @@ pub(super) fn report_html(
         o,
         "<h2>Run context</h2>\n<div class=wide><table>\n<tr><th></th><th>settings</th><th>powertrain</th><th>control</th><th>convection</th><th class=n>ambient</th><th>sun</th><th class=n>fan</th><th>AC</th><th>recirculation</th><th class=n>vents</th></tr>"
     );
-    for (i, r) in res.results.iter().enumerate() {
+    for r in &res.results {
         let c = &r.context;
         let on = |b: bool| if b { "on" } else { "off" };
         // Manual mode runs the dashboard's settings; any other mode runs its own: what it
@@ -112,7 +112,7 @@ pub(super) fn report_html(
             o,
             "<tr><td class=w><b>{}</b></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
              <td class=n>{:.1} °C, {:.0} % RH</td><td>{}</td><td class=n>{}</td><td class=w>{}</td><td class=w>{}</td><td class=n>{:.1} °C</td></tr>",
-            html(&label(i, &r.variant.name)),
+            html(&r.variant.name),
             html(&sets_text(&r.variant)),
             html(&r.summary.powertrain),
             html(&r.summary.control_mode),
@@ -141,8 +141,8 @@ pub(super) fn report_html(
         o,
         "<h2>Numbers</h2>\n<div class=wide><table>\n<tr><th>quantity</th><th>unit</th>"
     );
-    for (i, r) in res.results.iter().enumerate() {
-        let _ = write!(o, "<th class=n>{}</th>", html(&label(i, &r.variant.name)));
+    for r in &res.results {
+        let _ = write!(o, "<th class=n>{}</th>", html(&r.variant.name));
     }
     let a = &res.results[0].variant.name;
     for r in &res.results[1..] {

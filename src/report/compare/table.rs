@@ -161,12 +161,11 @@ pub(super) fn num(v: f64, unit: &str) -> String {
     }
 }
 
-/// A variant's name where the report shows it: its column, its difference (`B−A`), its
-/// figures and the verdict all use the one name (`--a`/`--b`/`--c`… are named A, B, C; a
-/// `--variant R:…` is R everywhere: it was "C R" in the table, `C−A` beside it, and R in the
-/// figures; userpass10 #23). `i` is kept for the reference's place (0).
-pub(super) fn label(_i: usize, name: &str) -> String {
-    name.to_string()
+/// The value `x` as the table shows it in `unit` (its decimals): differences of values shown
+/// are taken of these, so that they agree with what is read beside them (39.8 against 39.9
+/// read "0.0"; userpass10 #22).
+pub(super) fn as_shown(x: f64, unit: &str) -> f64 {
+    num(x, unit).parse::<f64>().unwrap_or(x)
 }
 
 /// B − A and its percentage of A for a row, as shown. A temperature in °C has no
@@ -176,11 +175,10 @@ pub(super) fn diff(row: &Row, i: usize) -> (String, String) {
     let unit = unit_of(&row.metric);
     let (a, v) = (row.values[0], row.values[i]);
     let d = v - a;
-    // The difference of the values as shown, so that the columns agree (39.8 against 39.9
-    // read "0.0", 25.74 against 25.70 "−0.03"; userpass10 #22); the % stays of the values.
-    let shown = |x: f64| num(x, unit).parse::<f64>().unwrap_or(x);
+    // The difference of the values as shown, so that the columns agree; the % stays of the
+    // values.
     let d_shown = if d.is_finite() {
-        shown(v) - shown(a)
+        as_shown(v, unit) - as_shown(a, unit)
     } else {
         d
     };
@@ -210,12 +208,9 @@ pub(super) fn diff(row: &Row, i: usize) -> (String, String) {
 /// The difference table: each variant (A the reference, then B, …), then each later one
 /// against A (− and %). A legend above names the letters.
 pub fn table(res: &CompareResult) -> String {
-    let names: Vec<String> = res
-        .results
-        .iter()
-        .enumerate()
-        .map(|(i, r)| label(i, &r.variant.name))
-        .collect();
+    // Each variant by its one name (`--variant R:…` is R in the columns, R−A, the figures and
+    // the verdict; it was "C R" and C−A here; userpass10 #23).
+    let names: Vec<String> = res.results.iter().map(|r| r.variant.name.clone()).collect();
     let cw = names
         .iter()
         .map(|n| n.chars().count() + 2)
@@ -243,13 +238,8 @@ pub fn table(res: &CompareResult) -> String {
             }
         );
     }
-    for (i, r) in res.results.iter().enumerate() {
-        let _ = writeln!(
-            o,
-            "{}: {}",
-            label(i, &r.variant.name),
-            sets_text(&r.variant)
-        );
+    for r in &res.results {
+        let _ = writeln!(o, "{}: {}", r.variant.name, sets_text(&r.variant));
     }
     let mw = res
         .rows

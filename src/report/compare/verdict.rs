@@ -94,31 +94,23 @@ impl Ran {
 /// comfort).
 pub fn verdict(res: &CompareResult) -> Vec<String> {
     let a = &res.results[0];
-    res.results
-        .iter()
-        .enumerate()
-        .skip(1)
-        .map(|(i, b)| against(a, b, i))
-        .collect()
+    res.results[1..].iter().map(|b| against(a, b)).collect()
 }
 
-fn against(a: &VariantResult, b: &VariantResult, i: usize) -> String {
+fn against(a: &VariantResult, b: &VariantResult) -> String {
     let (sa, sb) = (&a.summary, &b.summary);
     let (an, bn) = (&a.variant.name, &b.variant.name);
     let mut p = format!(
-        "{} ({}) against {} ({}).",
-        label(i, bn),
+        "{bn} ({}) against {an} ({}).",
         sets_text(&b.variant),
-        label(0, an),
         sets_text(&a.variant)
     );
 
     // 1. What the comparison is for, the larger change first: the cabin air (against how
     //    far A's cabin is from the outside air) and the HVAC's energy (against A's).
     // The end temperatures' difference as the two are shown (to 0.01 K), so that the text
-    // agrees with itself ("0.03 K cooler (25.70 against 25.74 °C)"; userpass10 #22).
-    let r2 = |x: f64| format!("{x:.2}").parse::<f64>().unwrap_or(x);
-    let dt = r2(sb.t_cabin_final_c) - r2(sa.t_cabin_final_c);
+    // agrees with itself ("0.03 K cooler (25.70 against 25.74 °C)").
+    let dt = as_shown(sb.t_cabin_final_c, "°C") - as_shown(sa.t_cabin_final_c, "°C");
     let dt_mean = sb.t_cabin_mean_c - sa.t_cabin_mean_c;
     let (ea, eb) = (hvac_kj(sa), hvac_kj(sb));
     let ended = |d: f64| {
