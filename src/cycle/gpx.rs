@@ -804,6 +804,48 @@ impl GpxRoute {
         (zb - za) / (b - a)
     }
 
+    /// Every point against the road half a grade window before and after it: a spike
+    /// narrower than the window can sit inside every window the samples take, both ends on
+    /// the road beside it, and be driven flat (a 4,900 m spike in a 66 m route was), while
+    /// the same spike in a longer route was refused by the grade the samples took.
+    fn refuse_spikes(&self, window_m: f64) -> Result<(), CycleError> {
+        let len = self.length_m();
+        let h = 0.5 * window_m.min(len);
+        if h < 1e-9 {
+            return Ok(());
+        }
+        // The steepest point is named: its neighbours see it inside their half windows.
+        let (mut hint, mut worst) = (0, None::<(usize, f64, f64, f64)>);
+        for (k, (&d, &z)) in self.s_m.iter().zip(&self.z_m).enumerate() {
+            for e in [d - h, d + h] {
+                if !(-1e-9..=len + 1e-9).contains(&e) {
+                    continue;
+                }
+                let g = (z - self.at(e, &mut hint).2) / h;
+                if g.is_nan() || worst.is_none_or(|w| g.abs() > w.1.abs()) {
+                    worst = Some((k, g, d, e));
+                }
+                if g.is_nan() {
+                    break;
+                }
+            }
+        }
+        match worst {
+            Some((k, g, d, e)) if g.is_nan() || g.abs() > MAX_GRADE => Err(err(
+                Some(self.lines[k]),
+                format!(
+                    "<ele>: this point is {} m {} the road {} m {} it (grade {}), steeper than the {MAX_GRADE} (45°) a cycle may drive (an elevation glitch? fix or remove the point's <ele>)",
+                    shown((g.abs() * h).round()),
+                    if g >= 0.0 { "above" } else { "below" },
+                    shown(h.round()),
+                    if e < d { "before" } else { "after" },
+                    shown((g.abs() * 1000.0).round() / 1000.0)
+                ),
+            )),
+            _ => Ok(()),
+        }
+    }
+
     /// Speed against time: from the timestamps when there are, else generated.
     fn speed_profile(&self, p: &GpxParams) -> Result<(Vec<f64>, Vec<f64>), CycleError> {
         match &self.t_s {
@@ -951,6 +993,9 @@ impl GpxRoute {
     /// Speeds and grades are held to the limits of every cycle (`MAX_SPEED_MPS`,
     /// `MAX_GRADE`), a violation named by the line of the point where it is.
     pub fn to_cycle(&self, name: &str, p: &GpxParams) -> Result<Cycle, CycleError> {
+        if self.has_elevation {
+            self.refuse_spikes(p.grade_window_m)?;
+        }
         let (t, v) = self.speed_profile(p)?;
         if let Some(k) = v.iter().position(|&x| x.is_nan() || x > MAX_SPEED_MPS) {
             let line = match &self.t_s {

@@ -527,6 +527,28 @@ fn routes_keep_the_limits_of_cycles() {
     let e = drive(&steep).unwrap_err();
     assert!(e.msg.contains("steeper than the 1 (45°)"), "{e}");
     assert!(matches!(e.line, Some(4 | 5)), "{e}");
+    // A spike narrower than the 50 m window, in a route of 67 m (7 points 11.1 m apart):
+    // every window the samples take has both its ends on the flat road beside it, so it
+    // was driven flat (userpass12 #12). It is refused at its own line, 4,900 m over 25 m.
+    let points = |ele: &dyn Fn(usize) -> f64| {
+        (0..7)
+            .map(|k| {
+                let t = format!("2020-01-01T00:00:{:02}Z", 10 * k);
+                pt(45.0 + 1e-4 * k as f64, &t, ele(k))
+            })
+            .collect::<String>()
+    };
+    let spike = gpx(&points(&|k| if k == 3 { 5000.0 } else { 100.0 }));
+    let e = drive(&spike).unwrap_err();
+    assert_eq!(e.line, Some(7), "{e}");
+    assert!(
+        e.msg
+            .contains("this point is 4900 m above the road 25 m before it"),
+        "{e}"
+    );
+    // GPS elevation noise of ±3 m a point is a road, not a glitch.
+    let noisy = gpx(&points(&|k| if k % 2 == 0 { 103.0 } else { 97.0 }));
+    assert!(drive(&noisy).is_ok());
 }
 
 /// ISO-8859-1 files are read when they say so; other encodings are refused by name.
