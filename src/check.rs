@@ -173,7 +173,23 @@ pub fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> String {
             msg = format!("{msg} `{k}`");
         }
     }
+    if let Some(m) = integer_too_large(&msg) {
+        msg = m;
+    }
     format!("{file}: line {line}: {msg}")
+}
+
+/// TOML's integers are 64-bit: the parser reads a longer one as i128 and refuses it as
+/// "invalid type: integer `N` as i128, expected any valid TOML value", in plain words.
+pub fn integer_too_large(msg: &str) -> Option<String> {
+    let n = msg
+        .strip_prefix("invalid type: integer `")?
+        .split_once("` as i128")?
+        .0;
+    Some(format!(
+        "{n} is too large a whole number (at most {} here)",
+        i64::MAX
+    ))
 }
 
 /// The table (dotted) whose keys the text before `offset` is writing, `None` at the top

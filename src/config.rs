@@ -928,6 +928,20 @@ fn plain_type_error(msg: &str) -> String {
     let Some((got, want)) = rest.rsplit_once(", expected ") else {
         return msg.to_string();
     };
+    if let Some(m) = crate::check::integer_too_large(msg) {
+        return m;
+    }
+    // `--set key=99999999999999999999` falls back to text when TOML cannot hold it.
+    if let Some(t) = got
+        .strip_prefix("string \"")
+        .and_then(|g| g.strip_suffix('"'))
+        && !want.starts_with('f')
+        && t.strip_prefix('-').unwrap_or(t).bytes().all(|b| b.is_ascii_digit())
+        && !t.is_empty()
+        && t.parse::<i64>().is_err()
+    {
+        return format!("{t} is too large a whole number (at most {} here)", i64::MAX);
+    }
     let want = match want {
         "f64" | "f32" => "a number",
         "u8" | "u16" | "u32" | "u64" | "usize" | "i32" | "i64" => "a whole number",
@@ -947,6 +961,35 @@ mod plain_errors {
         let e = b.build().unwrap_err();
         assert!(e.contains("expected a number, not the text \"abc\""), "{e}");
         assert!(e.contains("ambient.t_c"), "{e}");
+    }
+
+    /// A whole number past TOML's 64 bits said "integer … as i128, expected any valid TOML
+    /// value" from a file and "expected a whole number, not the text" from `--set`
+    /// (userpass12 #9).
+    #[test]
+    fn a_whole_number_too_large_is_said_to_be() {
+        let mut b = super::ConfigBuilder::new();
+        let e = match b.file_text("c.toml", "[occupants]\ncount = 99999999999999999999\n") {
+            Err(e) => e,
+            Ok(b) => b.build().unwrap_err(),
+        };
+        assert!(e.contains("c.toml: line 2"), "{e}");
+        assert!(
+            e.contains("99999999999999999999 is too large a whole number"),
+            "{e}"
+        );
+        let mut b = super::ConfigBuilder::new();
+        b.set("occupants.count=99999999999999999999").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(
+            e.contains("occupants.count")
+                && e.contains("99999999999999999999 is too large a whole number"),
+            "{e}"
+        );
+        // A count above u32 but inside TOML's integers is out of the key's range as before.
+        let mut b = super::ConfigBuilder::new();
+        b.set("occupants.count=99999999999").unwrap();
+        assert!(!b.build().unwrap_err().contains("too large a whole"));
     }
 
     /// `[control] mode = 2` used to say "expected string or map" (serde's enum forms).

@@ -512,6 +512,11 @@ fn load_one(spec: &str, cycles_dir: &Path) -> Result<Cycle, String> {
             }
             // A file, or a pipe (`--cycle <(…)`): read as one.
             Ok(_) => return load_path(p),
+            // A file that is there but cannot be reached (a symbolic link's loop, a
+            // directory without search permission) is not an unknown cycle.
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!("{}: {e}", p.display()));
+            }
             Err(_) => {}
         }
     }
@@ -609,6 +614,25 @@ mod tests {
             );
         }
         assert!(load("udds + hwfet", Path::new("/nonexistent")).is_ok());
+    }
+
+    /// A cycle file that is there but cannot be read is named with the reason, not called
+    /// unknown (a symbolic link's loop said "unknown cycle … and no file"; userpass12 #9).
+    #[cfg(unix)]
+    #[test]
+    fn a_link_loop_is_not_an_unknown_cycle() {
+        let dir = std::env::temp_dir().join(format!("cabin-cycle-loop-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("l1.csv"), dir.join("l2.csv"));
+        std::os::unix::fs::symlink(&b, &a).unwrap();
+        std::os::unix::fs::symlink(&a, &b).unwrap();
+        let e = load(a.to_str().unwrap(), Path::new("/nonexistent")).unwrap_err();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(!e.contains("unknown cycle"), "{e}");
+        assert!(e.contains("l1.csv: ") && e.contains("symbolic links"), "{e}");
+        // A file that is not there is still an unknown cycle.
+        let e = load("./nosuch.csv", Path::new("/nonexistent")).unwrap_err();
+        assert!(e.contains("unknown cycle `./nosuch.csv`"), "{e}");
     }
 
     #[test]
