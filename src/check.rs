@@ -62,7 +62,27 @@ pub fn rounded(x: f64) -> String {
 /// before it is read (and a file that grows while read is cut at `max + 1` and refused).
 pub fn read_text(p: &Path, max: u64) -> Result<String, String> {
     let bytes = read_bytes(p, max)?;
-    String::from_utf8(bytes).map_err(|e| format!("{}: not UTF-8 text ({e})", p.display()))
+    // UTF-16 of ASCII text is valid UTF-8, a zero byte after each character.
+    if let Some(m) = utf16(&bytes) {
+        return Err(format!("{}: {m}", p.display()));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        format!(
+            "{}: line {}: not UTF-8 text (the byte 0x{:02x}; save the file as UTF-8)",
+            p.display(),
+            line_of(std::str::from_utf8(&e.as_bytes()[..at]).unwrap_or(""), at),
+            e.as_bytes()[at]
+        )
+    })
+}
+
+/// "the file is UTF-16: …" when `bytes` start as UTF-16 text does: a byte-order mark, or
+/// an ASCII character and a zero byte in either order (Windows' "Unicode" save).
+pub fn utf16(bytes: &[u8]) -> Option<&'static str> {
+    let bom = bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]);
+    let bare = matches!(bytes, [a, 0, ..] | [0, a, ..] if a.is_ascii_graphic());
+    (bom || bare).then_some("the file is UTF-16: save it as UTF-8")
 }
 
 /// The bytes of a file of at most `max` bytes, as [`read_text`] reads them: refused by its
@@ -216,6 +236,33 @@ fn table_at(text: &str, offset: usize) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A text file that is not UTF-8 says where, or that it is UTF-16 (a cycle CSV, a
+    /// config or a script said "invalid utf-8 sequence of 1 bytes from index 32";
+    /// userpass12 #9).
+    #[test]
+    fn text_not_utf8_names_its_line_or_its_encoding() {
+        let p = std::env::temp_dir().join(format!("cabin-check-utf-{}", std::process::id()));
+        let read = |bytes: &[u8]| {
+            std::fs::write(&p, bytes).unwrap();
+            read_text(&p, 1000).unwrap_err()
+        };
+        let e = read(b"t_s,v\n0,0\n# caf\xe9\n");
+        assert!(
+            e.ends_with("line 3: not UTF-8 text (the byte 0xe9; save the file as UTF-8)"),
+            "{e}"
+        );
+        let wide: Vec<u8> = "t_s,v\n"
+            .encode_utf16()
+            .flat_map(u16::to_le_bytes)
+            .collect();
+        for bom in [&[0xff, 0xfe][..], &[]] {
+            let e = read(&[bom, &wide].concat());
+            assert!(e.ends_with("the file is UTF-16: save it as UTF-8"), "{e}");
+        }
+        std::fs::remove_file(&p).unwrap();
+        assert_eq!(utf16(b"t_s,v\n"), None);
+    }
 
     #[test]
     fn computed_numbers_are_rounded_for_messages() {

@@ -936,11 +936,17 @@ fn plain_type_error(msg: &str) -> String {
         .strip_prefix("string \"")
         .and_then(|g| g.strip_suffix('"'))
         && !want.starts_with('f')
-        && t.strip_prefix('-').unwrap_or(t).bytes().all(|b| b.is_ascii_digit())
+        && t.strip_prefix('-')
+            .unwrap_or(t)
+            .bytes()
+            .all(|b| b.is_ascii_digit())
         && !t.is_empty()
         && t.parse::<i64>().is_err()
     {
-        return format!("{t} is too large a whole number (at most {} here)", i64::MAX);
+        return format!(
+            "{t} is too large a whole number (at most {} here)",
+            i64::MAX
+        );
     }
     let want = match want {
         "f64" | "f32" => "a number",

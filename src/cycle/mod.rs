@@ -629,7 +629,10 @@ mod tests {
         let e = load(a.to_str().unwrap(), Path::new("/nonexistent")).unwrap_err();
         std::fs::remove_dir_all(&dir).unwrap();
         assert!(!e.contains("unknown cycle"), "{e}");
-        assert!(e.contains("l1.csv: ") && e.contains("symbolic links"), "{e}");
+        assert!(
+            e.contains("l1.csv: ") && e.contains("symbolic links"),
+            "{e}"
+        );
         // A file that is not there is still an unknown cycle.
         let e = load("./nosuch.csv", Path::new("/nonexistent")).unwrap_err();
         assert!(e.contains("unknown cycle `./nosuch.csv`"), "{e}");

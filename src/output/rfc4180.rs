@@ -103,6 +103,16 @@ impl<R: BufRead> Iterator for Records<R> {
         loop {
             let k = match self.r.read_line(&mut text) {
                 Ok(k) => k,
+                // Named by its line (it said "stream did not contain valid UTF-8").
+                Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
+                    return Some(Err(std::io::Error::new(
+                        e.kind(),
+                        format!(
+                            "line {}: not UTF-8 text (a UTF-16 or Latin-1 file? save it as UTF-8)",
+                            self.line + 1
+                        ),
+                    )));
+                }
                 Err(e) => return Some(Err(e)),
             };
             if k == 0 {
@@ -183,5 +193,14 @@ mod tests {
         assert_eq!((r[2].text.as_str(), r[2].line, r[2].bytes), ("2,c", 4, 4));
         assert!(!r[3].whole);
         assert_eq!(r.iter().map(|r| r.bytes).sum::<usize>(), text.len());
+    }
+
+    /// A record that is not UTF-8 is named by its line (userpass12 #9).
+    #[test]
+    fn a_record_not_utf8_names_its_line() {
+        let bytes: &[u8] = b"h1,h2\n1,2\n3,caf\xe9\n";
+        let r: Vec<_> = Records::new(bytes).collect();
+        let e = r[2].as_ref().unwrap_err().to_string();
+        assert!(e.starts_with("line 3: not UTF-8 text"), "{e}");
     }
 }

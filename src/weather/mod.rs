@@ -487,6 +487,9 @@ impl Weather {
         })?;
         // EPW files from some converters are Latin-1 in their place names: decode lossily
         // rather than refuse (the numbers are ASCII).
+        if let Some(m) = crate::check::utf16(&bytes) {
+            return Err(err(&file, Some(1), None, m.to_string()));
+        }
         let text = String::from_utf8_lossy(&bytes);
         Weather::parse(&file, &text)
     }
