@@ -332,12 +332,40 @@ impl<W: Sink> CsvWriter<W> {
             }
             Err(e) => {
                 self.failed = Some(e.kind());
+                // A device or a pipe cannot be cut; a file can. Cut back, the batch's rows
+                // are then offered one by one: a nearly full disk keeps the rows that fit,
+                // not the rows before the batch (it kept none with 40 kB free).
+                if self
+                    .w
+                    .flush()
+                    .and_then(|_| self.w.cut(self.written))
+                    .is_ok()
+                {
+                    self.salvage(rows);
+                }
                 self.batch.clear();
-                // A device or a pipe cannot be cut; a file can.
-                let _ = self.w.flush().and_then(|_| self.w.cut(self.written));
                 Err(e)
             }
         }
+    }
+
+    /// After a failed batch cut back to `written`: write its lines one at a time until one
+    /// fails, and cut back to the last whole one. `rows` of the batch's lines are rows (a
+    /// first batch holds the header before them).
+    fn salvage(&mut self, rows: u64) {
+        let batch = std::mem::take(&mut self.batch);
+        let header = batch.split_inclusive(|&b| b == b'\n').count() as u64 - rows;
+        for (k, line) in batch.split_inclusive(|&b| b == b'\n').enumerate() {
+            if self.w.write_all(line).and_then(|_| self.w.flush()).is_err() {
+                let _ = self.w.cut(self.written);
+                break;
+            }
+            self.written += line.len() as u64;
+            if k as u64 >= header {
+                self.rows_written += 1;
+            }
+        }
+        self.batch = batch;
     }
 
     /// Rows that reached the writer whole (all of them after a successful flush).
@@ -449,7 +477,9 @@ mod tests {
     /// and every write after the failure fails.
     #[test]
     fn a_full_disk_leaves_whole_rows() {
-        for room in [100_000, 150_001, 1_000_003] {
+        // A room smaller than one batch kept no row (userpass12 #10): now every row that
+        // fits, so the file ends within a row of the room.
+        for room in [1_500, 40_000, 100_000, 150_001, 1_000_003] {
             let mut w = CsvWriter::new(Full {
                 data: Vec::new(),
                 room,
@@ -475,7 +505,8 @@ mod tests {
             assert!(lines[0].starts_with("time_s,speed_mps,"));
             assert_eq!(lines.len() as u64 - 1, w.rows_written());
             assert!(
-                text.len() <= room && text.len() > room - 70_000,
+                text.len() <= room
+                    && room - text.len() <= lines.iter().map(|l| l.len()).max().unwrap() + 1,
                 "{room} {}",
                 text.len()
             );

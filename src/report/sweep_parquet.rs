@@ -195,7 +195,12 @@ fn write_parquet(csv: &Path, out: &Path, tmp: &Path) -> Result<usize, String> {
             "cabin sweep (one row per run; columns as the sweep's CSV)".to_string(),
         )]))
         .build();
-    let pq = |e: parquet::errors::ParquetError| format!("--out {}: {e}", out.display());
+    // An I/O error reaches us wrapped as "External: …": the prefix says nothing to a user.
+    let pq = |e: parquet::errors::ParquetError| {
+        let e = e.to_string();
+        let e = e.strip_prefix("External: ").unwrap_or(&e).to_string();
+        format!("--out {}: {e}", out.display())
+    };
     let mut w = SerializedFileWriter::new(file, schema, Arc::new(props)).map_err(pq)?;
     let mut group: Vec<Column> = kinds.iter().map(|&k| Column::new(k)).collect();
     let mut in_group = 0;

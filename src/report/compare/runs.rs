@@ -45,7 +45,14 @@ pub fn run_until(opts: &CompareOptions, stop: &AtomicBool) -> Result<CompareResu
             .collect()
     });
     drop(watch);
-    let results: Vec<VariantResult> = results.into_iter().collect::<Result<_, _>>()?;
+    // Every variant that failed is named (a full disk cuts each trace short; only the
+    // first was said).
+    let (results, failed): (Vec<_>, Vec<_>) = results.into_iter().partition(Result::is_ok);
+    if !failed.is_empty() {
+        let msgs: Vec<String> = failed.into_iter().filter_map(Result::err).collect();
+        return Err(msgs.join("\nerror: "));
+    }
+    let results: Vec<VariantResult> = results.into_iter().filter_map(Result::ok).collect();
     let interrupted = results.iter().any(|r| r.interrupted);
     let rows = table_rows(&results);
     let res = CompareResult {

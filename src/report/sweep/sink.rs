@@ -15,14 +15,35 @@ pub(super) struct Sink {
     pub(super) next: usize,
     pub(super) pending: BTreeMap<usize, Option<String>>,
     pub(super) error: Option<String>,
+    /// Runs the file holds whole: those a resume found, then each row written.
+    pub(super) rows: usize,
 }
 
 impl Sink {
+    /// One header or row. When it fails (a full disk), the partial row is cut off and the
+    /// message says what the file holds and that a rerun resumes it (it said only "No
+    /// space left on device", the partial row left in place).
     pub(super) fn write(&mut self, text: &str) {
-        if self.error.is_none()
-            && let Err(e) = self.file.write_all(text.as_bytes())
-        {
-            self.error = Some(format!("--out {}: {e}", self.path.display()));
+        if self.error.is_some() {
+            return;
+        }
+        let before = self.file.metadata().map(|m| m.len());
+        match self.file.write_all(text.as_bytes()) {
+            Ok(()) => self.rows += usize::from(self.header.is_some()),
+            Err(e) => {
+                let cut = before.and_then(|n| self.file.set_len(n));
+                self.error = Some(format!(
+                    "--out {}: {e}: it holds {} whole run{}{}; a rerun of the same command resumes it",
+                    self.path.display(),
+                    self.rows,
+                    if self.rows == 1 { "" } else { "s" },
+                    if cut.is_ok() {
+                        ""
+                    } else {
+                        " and a partial last row, which the rerun cuts off"
+                    }
+                ));
+            }
         }
     }
 
@@ -89,4 +110,39 @@ pub(super) struct Grid {
     pub(super) id: String,
     pub(super) runs: usize,
     pub(super) shard: Shard,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A write that fails (a full disk) says how many runs the file holds and that a rerun
+    /// resumes it; nothing is written after it (userpass12 #10).
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_full_disk_says_what_the_file_holds() {
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open("/dev/full")
+            .unwrap();
+        let mut s = Sink {
+            file,
+            path: PathBuf::from("sw.csv"),
+            header: Some("run,x".into()),
+            fields: None,
+            next: 0,
+            pending: BTreeMap::new(),
+            error: None,
+            rows: 7,
+        };
+        s.write("8,1\n");
+        s.write("9,1\n");
+        let e = s.finish().unwrap_err();
+        assert!(
+            e.starts_with("--out sw.csv: No space left on device")
+                && e.contains("it holds 7 whole runs")
+                && e.contains("a rerun of the same command resumes it"),
+            "{e}"
+        );
+    }
 }

@@ -156,7 +156,7 @@ fn prepare(o: &SweepOptions) -> Result<Prepared, String> {
         crate::output::stdio::warn(&w);
     }
     // The CSV is opened now (a missing directory fails before any run), for appending.
-    let sink = open_sink(&out_csv, resumed.header.clone())?;
+    let sink = open_sink(&out_csv, resumed.header.clone(), resumed.done.len())?;
     Ok(Prepared {
         builder,
         presets,
@@ -458,6 +458,7 @@ fn presets(o: &SweepOptions, base: &Config) -> Result<Vec<Preset>, String> {
 fn open_sink(
     out_csv: &Option<PathBuf>,
     header: Option<String>,
+    rows: usize,
 ) -> Result<Option<Mutex<Sink>>, String> {
     Ok(match out_csv {
         Some(p) => {
@@ -474,6 +475,7 @@ fn open_sink(
                 next: 0,
                 pending: BTreeMap::new(),
                 error: None,
+                rows,
             }))
         }
         None => None,
