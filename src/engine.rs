@@ -1324,6 +1324,20 @@ mod tests {
             );
             assert_eq!(s.speed_mps, 15.0);
         }
+        // A first step of the smallest positive number, then ordinary ones: the second
+        // hung, its steps divided into steps of 0 s (userpass14 #1).
+        for tiny in [5e-324, 1e-310, 1e-17] {
+            let mut e = Engine::new(cfg.clone(), cycle.clone()).unwrap();
+            e.advance_given(tiny, &g).unwrap();
+            e.advance_given(1.0, &g).unwrap();
+            e.advance_given(0.5, &g).unwrap();
+            assert!((e.time_s() - 1.5).abs() < 1e-12, "{tiny}: {}", e.time_s());
+            assert!(
+                e.solver_stats().steps < 40,
+                "{tiny}: {:?}",
+                e.solver_stats()
+            );
+        }
         let mut e = Engine::new(cfg, cycle).unwrap();
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             assert!(

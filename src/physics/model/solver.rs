@@ -282,15 +282,18 @@ impl Ros2 {
         self.stats.steps += 1;
         self.rejected_last = false;
         self.jac_age_s += tau;
-        self.tau_next = tau * fac;
+        // Never below the shortest step, which is taken whatever its error: a step cut
+        // short to land on a piece's end (an importer's step of 5e-324 s) suggested one
+        // as short, and the next piece, split into steps near it, divided by infinity
+        // into steps of 0 s (userpass14 #1: a hang).
+        self.tau_next = (tau * fac).max(TAU_MIN_S);
         if too_large {
             // Taken at the shortest step whatever its error. A wall without heat capacity
             // (an algebraic row) whose error does not shrink with the step is a Newton
             // iteration on its balance with the stale Jacobian, which can cycle for ever:
-            // form it again, and do not let the next step fall below the shortest (each
-            // such step took it ×0.2 down to 1e-164 s, where `W` underflowed to NaN).
+            // form it again (and, above, the next step is not let fall below the shortest:
+            // each such step took it ×0.2 down to 1e-164 s, where `W` underflowed to NaN).
             self.jac_ok = false;
-            self.tau_next = self.tau_next.max(TAU_MIN_S);
         }
         let mut out = *x;
         for i in 0..NX {
