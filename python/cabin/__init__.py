@@ -3,16 +3,17 @@ the same results as the `cabin` command line (play, sweep, keys, cycles).
 
     import cabin
     trace, summary = cabin.play(cycle="udds", set={"ambient.t_c": 35})
-    trace.plot.line(x="time_s", y="t_cabin_c")
+    print(trace.select("time_s", "t_cabin_c").tail(), summary["t_cabin_final_c"])
 
 DataFrames are polars (Arrow memory), built from the engine's numbers in memory. Errors are
 ``ValueError`` with cabin's one-line message, e.g.
-``ValueError: ambient.t_c = 90: allowed -40 to 55 °C``.
+``ValueError: --set ambient.t_c=90: ambient.t_c = 90 is out of range (allowed -40 to 55)``.
 """
 
 import json
 import numbers
 import os
+import warnings
 
 import polars as pl
 
@@ -23,15 +24,29 @@ try:  # numpy's bool is not a bool, nor Integral; refused as a count like bool.
 except ImportError:  # numpy is optional
     np_bool = bool
 
-__all__ = ["play", "sweep", "keys", "cycles"]
+__all__ = ["play", "sweep", "keys", "cycles", "CabinWarning"]
+
+
+class CabinWarning(UserWarning):
+    """What the command line warns of on standard error (a key the run's mode does not
+    read, a weather file's filled hours, …), through Python's ``warnings``."""
+
+
+def _warn(lines):
+    for line in lines:
+        text = line[len("warning: "):] if line.startswith("warning: ") else line
+        warnings.warn(text, CabinWarning, stacklevel=3)
 
 
 def _value(v):
-    """A Python value as `--set KEY=VALUE` writes it."""
-    if isinstance(v, bool):
+    """A Python value as `--set KEY=VALUE` writes it: numpy's scalars as the numbers they are
+    (repr(np.float64(35.0)) is "np.float64(35.0)", str(np.bool_(False)) "False")."""
+    if isinstance(v, (bool, np_bool)):
         return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(v)
+    if isinstance(v, numbers.Integral):
+        return str(int(v))
+    if isinstance(v, numbers.Real):
+        return repr(float(v))
     return str(v)
 
 
@@ -57,6 +72,8 @@ def _whole(name, v, least, of="", one=""):
         raise ValueError(f"{name}={v!r}: give a whole number{of}")
     if v < least:
         raise ValueError(f"{name}={v!r}: give at least {least}{one}")
+    if v >= 2**64:  # the command line's clap refuses it too; int() would overflow
+        raise ValueError(f"{name}={v!r}: number too large (at most {2**64 - 1})")
     return int(v)
 
 
@@ -80,9 +97,10 @@ def play(cycle="lap", config=None, set=None, climate=None, rate=1.0, repeat=1,
     Returns (trace, summary): the trace's columns as ``cabin play --out`` writes them, one row
     per output instant, and the summary as ``--summary`` writes it.
     """
-    names, columns, summary, whole = _native.play(
+    names, columns, summary, whole, said = _native.play(
         str(cycle), _paths(config), climate, _sets(set), os.fspath(cycles_dir),
         float(rate), _whole("repeat", repeat, 1))
+    _warn(said)
     # The columns the CSV writes as whole numbers (the gear, the 0/1 flags) are integers.
     trace = pl.DataFrame(dict(zip(names, columns))).with_columns(
         [pl.col(c).cast(pl.Int64) for c in whole])
@@ -103,21 +121,32 @@ def sweep(cycle="lap", grid=None, config=None, set=None, climate=None, jobs=None
     if jobs is not None:
         every = " (or None for every core)"
         jobs = _whole("jobs", jobs, 1, " of worker threads" + every, " worker thread" + every)
-    rows = _native.sweep([str(c) for c in cycles_], climates, _paths(config), _sets(set),
-                         axes, os.fspath(cycles_dir), jobs or os.cpu_count() or 1)
+    rows, fields, said = _native.sweep([str(c) for c in cycles_], climates, _paths(config),
+                                 _sets(set), axes, os.fspath(cycles_dir),
+                                 jobs or os.cpu_count() or 1)
+    _warn(said)
     records = []
     for run, cyc, clim, values, summary in rows:
         r = {"run": run, "cycle": cyc, "climate": clim}
         r.update({k: _typed(v) for (k, _), v in zip(axes, values)})
         r.update(json.loads(summary))
         records.append(r)
-    return pl.DataFrame(records, infer_schema_length=None)
+    df = pl.DataFrame(records, infer_schema_length=None)
+    # The same columns whatever ran (the CLI's): an ICE-only grid has the EV columns, null,
+    # and `climate` is text even when no run has one.
+    missing = [f for f in fields if f not in df.columns]
+    df = df.with_columns([pl.lit(None, dtype=pl.Float64).alias(f) for f in missing])
+    df = df.with_columns(pl.col("climate").cast(pl.String))
+    head = ["run", "cycle", "climate"] + [k for k, _ in axes]
+    order = head + [f for f in fields if f not in head]
+    return df.select(order + [c for c in df.columns if c not in order])
 
 
 def _values(vs):
-    """A grid dimension's values: a list (or any iterable) of them, or one value on its own.
-    A string is one value, not its characters ({"ambient.t_c": "30"} is 30 °C, not 3 and 0)."""
-    if isinstance(vs, (str, bytes, bool, int, float, os.PathLike)):
+    """A grid dimension's values: a list (or any iterable: a numpy array) of them, or one
+    value on its own. A string is one value, not its characters ({"ambient.t_c": "30"} is
+    30 °C, not 3 and 0); so is a number, numpy's scalars included."""
+    if isinstance(vs, (str, bytes, bool, np_bool, numbers.Number, os.PathLike)):
         return [vs]
     return list(vs)
 
@@ -138,11 +167,17 @@ def keys(prefix=None):
     allows, its range with the defaults (min, max), and config.toml's note."""
     rows = [k for k in _native.keys() if prefix is None or k[0].startswith(prefix)]
     if prefix is not None and not rows:
-        # A typo: the command line's refusal, with its sections. The presets and the
-        # workbench's bindings are not keys set by value: the command line lists them.
+        # A typo: the command line's refusal, with the sections keys() lists. The presets
+        # and the workbench's bindings are not keys set by value: the command line lists
+        # them.
         refusal = _native.keys_refusal(str(prefix))
-        raise ValueError(refusal or f"keys({prefix!r}): no settable key starts with "
-                         f"`{prefix}`; `cabin keys {prefix}` lists what it names")
+        if refusal:
+            sections = sorted({k[0].split(".")[0] for k in _native.keys()})
+            head = refusal.split(" (the sections: ")[0]
+            raise ValueError(f"{head} (the sections: {', '.join(sections)})")
+        raise ValueError(f"keys({prefix!r}): no settable key starts with `{prefix}` (the "
+                         f"presets and the workbench's keys are not set by value); "
+                         f"`cabin keys {prefix}` lists what it names")
     return pl.DataFrame(
         {
             "key": [k[0] for k in rows],

@@ -3,6 +3,7 @@
 //! error is a `ValueError` carrying cabin's one-line message.
 
 use cabin::output::csv::{COLUMNS, values};
+use cabin::output::stdio::collect_warnings;
 use cabin::report::shard::Shard;
 use cabin::report::sweep::SweepOptions;
 use cabin::run::RunOptions;
@@ -29,7 +30,13 @@ fn play(
     cycles_dir: String,
     rate_hz: f64,
     repeat: usize,
-) -> PyResult<(Vec<&'static str>, Vec<Vec<f64>>, String, Vec<&'static str>)> {
+) -> PyResult<(
+    Vec<&'static str>,
+    Vec<Vec<f64>>,
+    String,
+    Vec<&'static str>,
+    Vec<String>,
+)> {
     let opts = RunOptions {
         cycle,
         configs: configs.into_iter().map(PathBuf::from).collect(),
@@ -48,7 +55,9 @@ fn play(
         }
     };
     let stop = AtomicBool::new(false);
-    let done = cabin::play::run_observed(&opts, &stop, Some(&mut observe)).map_err(err)?;
+    let (done, warnings) =
+        collect_warnings(|| cabin::play::run_observed(&opts, &stop, Some(&mut observe)));
+    let done = done.map_err(err)?;
     if let Some(why) = &done.summary.incomplete {
         return Err(err(why.clone()));
     }
@@ -59,11 +68,13 @@ fn play(
         .filter(|(_, d)| *d == 0)
         .map(|(n, _)| *n)
         .collect();
-    Ok((names, cols, summary, whole))
+    Ok((names, cols, summary, whole, warnings))
 }
 
 /// Run a grid as `cabin sweep` does (without `--out`): for each run, its number, cycle,
-/// climate and grid values, and its summary as JSON.
+/// climate and grid values, and its summary as JSON; and the summary's columns as the
+/// sweep's CSV has them (every run's, the optional ones too: an ICE-only grid has the EV
+/// columns, empty).
 #[pyfunction]
 #[pyo3(signature = (cycles, climates, configs, sets, grid, cycles_dir, jobs))]
 #[allow(clippy::type_complexity)]
@@ -75,7 +86,11 @@ fn sweep(
     grid: Vec<(String, Vec<String>)>,
     cycles_dir: String,
     jobs: usize,
-) -> PyResult<Vec<(usize, String, Option<String>, Vec<String>, String)>> {
+) -> PyResult<(
+    Vec<(usize, String, Option<String>, Vec<String>, String)>,
+    Vec<String>,
+    Vec<String>,
+)> {
     let o = SweepOptions {
         cycles,
         climates,
@@ -88,11 +103,18 @@ fn sweep(
         progress: false,
         shard: Shard::default(),
     };
-    let r = cabin::report::sweep::run(&o).map_err(err)?;
+    let (r, warnings) = collect_warnings(|| cabin::report::sweep::run(&o));
+    let r = r.map_err(err)?;
     if let Some(e) = r.errors.first() {
         return Err(err(e.clone()));
     }
-    r.jobs
+    let fields = r
+        .summaries
+        .first()
+        .map(cabin::report::sweep::fields_of)
+        .unwrap_or_default();
+    let rows = r
+        .jobs
         .iter()
         .zip(&r.summaries)
         .map(|(j, s)| {
@@ -104,7 +126,8 @@ fn sweep(
             let json = serde_json::to_string(s).map_err(|e| err(e.to_string()))?;
             Ok((j.run, j.cycle.clone(), j.climate.clone(), values, json))
         })
-        .collect()
+        .collect::<PyResult<_>>()?;
+    Ok((rows, fields, warnings))
 }
 
 /// Every settable key: name, unit, default (as TOML writes it), what it allows, its range

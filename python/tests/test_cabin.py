@@ -183,3 +183,52 @@ def test_numpy_counts_are_whole_numbers():
     _, one = cabin.play(cycle="lap")
     assert abs(s["duration_s"] - 2 * one["duration_s"]) < 1e-9
     assert cabin.sweep(cycle="lap", grid={"ambient.t_c": [30]}, jobs=np.int32(1)).height == 1
+
+
+def test_numpy_scalars_are_the_numbers_they_are():
+    # np.float64(35.0) was written as "np.float64(35.0)" and refused, np.bool_(False) as
+    # "False" (userpass14 #2).
+    np = pytest.importorskip("numpy")
+    _, s = cabin.play(cycle="lap", set={"ambient.t_c": np.float64(35.0), "hvac.ac": np.bool_(False)})
+    assert s["t_amb_c"] == 35.0 and s["e_compressor_kj"] == 0.0
+    df = cabin.sweep(cycle="lap", grid={"ambient.t_c": np.linspace(20, 40, 3),
+                                        "hvac.ac": np.array([True, False])})
+    assert df["ambient.t_c"].to_list() == [20.0, 20.0, 30.0, 30.0, 40.0, 40.0]
+    assert df["hvac.ac"].to_list() == [True, False] * 3
+    assert cabin.sweep(cycle="lap", grid={"ambient.t_c": np.float32(25.0)}).height == 1
+
+
+def test_a_count_too_large_is_a_value_error():
+    with pytest.raises(ValueError, match="repeat=100000000000000000000: number too large"):
+        cabin.play(cycle="lap", repeat=10**20)
+
+
+def test_sweep_columns_do_not_depend_on_what_ran():
+    # An ICE-only grid had no EV columns and a Null `climate` (userpass14 #9).
+    ice = cabin.sweep(cycle="lap", grid={"ambient.t_c": [20, 35]})
+    both = cabin.sweep(cycle="lap", grid={"vehicle.powertrain": ["ice", "ev"]})
+    for c in ("ev_hvac_kwh", "ev_drive_kwh", "ev_range_penalty_pct"):
+        assert c in ice.columns and ice[c].null_count() == 2, c
+    assert ice["climate"].dtype == pl.String
+    shared = [c for c in both.columns if c != "vehicle.powertrain"]
+    assert [c for c in ice.columns if c != "ambient.t_c"] == shared
+
+
+def test_warnings_go_through_pythons_warnings():
+    # They were written to file descriptor 2, past sys.stderr and `warnings` (userpass14 #8).
+    with pytest.warns(cabin.CabinWarning, match="control.mode auto does not read hvac.fan_kg_s"):
+        cabin.play(cycle="lap", set={"control.mode": "auto", "hvac.fan_kg_s": 0.1})
+    with pytest.warns(cabin.CabinWarning, match="hvac.fan_kg_s"):
+        cabin.sweep(cycle="lap", set={"control.mode": "auto"}, grid={"hvac.fan_kg_s": [0.05, 0.1]})
+
+
+def test_keys_lists_only_sections_it_has():
+    # The refusal named climates, procedures and tui.keys, which keys() then refused.
+    with pytest.raises(ValueError) as e:
+        cabin.keys("nope")
+    listed = str(e.value).split("(the sections: ")[1].rstrip(")").split(", ")
+    assert "hvac" in listed and "climates" not in listed and "tui" not in listed
+    for s in listed:
+        assert cabin.keys(s).height > 0, s
+    with pytest.raises(ValueError, match="not set by value"):
+        cabin.keys("procedures")

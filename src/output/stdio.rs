@@ -44,12 +44,66 @@ pub fn print(text: &str) -> io::Result<()> {
     out.flush()
 }
 
+/// Where warnings go while [`collect_warnings`] runs (every thread's: a sweep's workers
+/// warn too); `None`: standard error.
+static COLLECTED: std::sync::Mutex<Option<Vec<String>>> = std::sync::Mutex::new(None);
+
 /// A line on standard error, or nothing when it cannot be written (a closed or dead
-/// terminal: there is no one left to tell).
+/// terminal: there is no one left to tell); taken instead while [`collect_warnings`] runs.
 pub fn warn(line: &str) {
+    if let Ok(mut c) = COLLECTED.lock()
+        && let Some(lines) = c.as_mut()
+    {
+        lines.push(line.to_string());
+        return;
+    }
     let mut e = io::stderr().lock();
     let _ = e.write_all(line.as_bytes());
     let _ = e.write_all(b"\n");
+}
+
+/// `f`, with the warnings it gives taken instead of written, for a host that shows them its
+/// own way (Python's `warnings`). One collection at a time: a second waits for the first.
+pub fn collect_warnings<T>(f: impl FnOnce() -> T) -> (T, Vec<String>) {
+    static ONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    // Standard error again when `f` ends, returning or not.
+    struct Restore;
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            COLLECTED.lock().unwrap_or_else(|p| p.into_inner()).take();
+        }
+    }
+    let _one = ONE.lock().unwrap_or_else(|p| p.into_inner());
+    *COLLECTED.lock().unwrap_or_else(|p| p.into_inner()) = Some(Vec::new());
+    let restore = Restore;
+    let r = f();
+    let lines = COLLECTED
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .replace(Vec::new())
+        .unwrap_or_default();
+    drop(restore);
+    (r, lines)
+}
+
+#[cfg(test)]
+mod tests {
+    /// Warnings given inside are returned, on any thread; after it they go to stderr again.
+    #[test]
+    fn warnings_are_collected_while_asked() {
+        let (n, lines) = super::collect_warnings(|| {
+            super::warn("warning: one");
+            std::thread::scope(|s| {
+                s.spawn(|| super::warn("warning: two"));
+            });
+            7
+        });
+        assert_eq!(
+            (n, lines),
+            (7, vec!["warning: one".into(), "warning: two".into()])
+        );
+        assert!(super::COLLECTED.lock().unwrap().is_none());
+    }
 }
 
 /// Text on standard error without a newline (progress lines), never panicking.

@@ -11,7 +11,7 @@ mod sink;
 mod workers;
 
 pub use grid::{Job, grid_id, grid_len, job_at, jobs, mode_per_run, parse_grid, weather_axes};
-pub use rows::number;
+pub use rows::{fields_of, number};
 pub use workers::run_until;
 
 use grid::*;

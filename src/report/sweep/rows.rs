@@ -20,7 +20,7 @@ pub(super) const INPUT_FIELDS: [&str; 9] = [
 
 /// Every summary field a row has (the optional ones too, so every row of every shard has
 /// the same columns), `cycle` aside (the row has its own): inputs first, then results.
-pub(super) fn fields_of(s: &Summary) -> Vec<String> {
+pub fn fields_of(s: &Summary) -> Vec<String> {
     let mut full = s.clone();
     for f in [
         &mut full.coolant_boiling_s,
