@@ -687,9 +687,16 @@ impl Engine {
         }
         let t1 = fmin((self.steps + 1) as f64 * self.dt_s, self.end_s);
         let (mut a, mut ka, mut first) = (t, k0, true);
+        // The gear is chosen at the cycle's samples and at whole seconds, whatever the
+        // step: at `sim.dt_s` 1 s (the default) that is every piece's start, and a finer
+        // step shifts at the same instants, so its answer converges to the default's model
+        // (a gear chosen at every 0.05 s put the converged run of a cold UDDS in auto
+        // 0.23 K from the default's, which no tolerance closed; userpass13 #1).
+        let mut at_sample = self.cycle.is_sample_time(a, self.segment.index());
         loop {
             let mut seg_end = self.cycle.segment_end_s(a, self.segment.index());
             if seg_end <= a + 1e-9 {
+                at_sample = true;
                 // On a sample within rounding (a lap's offset added to its times): the
                 // piece starts in the next segment.
                 let nudged = a + 1e-6;
@@ -707,7 +714,8 @@ impl Engine {
             kb.t_s = b;
             kb.speed_mps = fmax(ka.speed_mps + ka.accel_mps2 * (b - a), 0.0);
             kb.grade = ka.grade + ka.grade_per_s * (b - a);
-            let r = self.model.step_piece(b - a, &ka, &kb, first);
+            let shift = at_sample || (a - a.round()).abs() <= 1e-9;
+            let r = self.model.step_piece(b - a, &ka, &kb, first, shift);
             if let Err(e) = r {
                 self.error = Some(e);
                 return;
@@ -718,6 +726,7 @@ impl Engine {
             }
             a = b;
             ka = self.sample_at(a);
+            at_sample = true;
         }
         self.next_k = self.sample_at(t1);
         self.next_hint = (self.segment.index(), self.track_hint);
@@ -1345,6 +1354,33 @@ mod tests {
                 "{bad}"
             );
         }
+    }
+
+    /// The gear changes at the same instants whatever `sim.dt_s` (the cycle's samples and
+    /// whole seconds): a finer step converges to the default's model instead of a model
+    /// that shifts up to a second earlier (userpass13 #1). UDDS's gear at every second, at
+    /// steps of 1, 0.25 and 0.05 s.
+    #[test]
+    fn the_gear_does_not_depend_on_the_step() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let cycle = crate::cycle::load("udds", dir).unwrap();
+        let gears = |dt: &str| {
+            let mut b = crate::config::ConfigBuilder::default();
+            b.set(&format!("sim.dt_s={dt}")).unwrap();
+            let mut e = Engine::new(b.build().unwrap(), cycle.clone()).unwrap();
+            let mut g = Vec::new();
+            while !e.finished() {
+                e.advance();
+                if (e.time_s() - e.time_s().round()).abs() < 1e-9 {
+                    g.push(e.signals().gear);
+                }
+            }
+            g
+        };
+        let one = gears("1");
+        assert!(one.iter().max() >= Some(&4), "{:?}", one.iter().max());
+        assert_eq!(gears("0.25"), one);
+        assert_eq!(gears("0.05"), one);
     }
 
     /// Irradiance given from outside takes the place of the sun's (docs/model.md, "Sun"):

@@ -244,6 +244,17 @@ impl Cycle {
         }
     }
 
+    /// Whether `t_s` is one of the cycle's samples (in the run's time, within 1 ns).
+    pub fn is_sample_time(&self, t_s: f64, hint: usize) -> bool {
+        let k = self.lap_of(t_s);
+        let tp = t_s - k as f64 * self.pass_s();
+        let s = self.sample_pass(tp, hint);
+        [s.index, s.index + 1]
+            .iter()
+            .filter_map(|&i| self.time_s.get(i))
+            .any(|&ts| (ts - tp).abs() <= 1e-9)
+    }
+
     /// [`sample`](Self::sample) for a caller stepping forward that keeps `seg`: inside the
     /// segment found last, the sample is a few multiplies (no search, no lap division), with
     /// exactly `sample`'s numbers. First and last segments of a pass always take the full

@@ -86,6 +86,13 @@ pub fn collect_warnings<T>(f: impl FnOnce() -> T) -> (T, Vec<String>) {
     (r, lines)
 }
 
+/// Text on standard error without a newline (progress lines), never panicking.
+pub fn progress(text: &str) {
+    let mut e = io::stderr().lock();
+    let _ = e.write_all(text.as_bytes());
+    let _ = e.flush();
+}
+
 #[cfg(test)]
 mod tests {
     /// Warnings given inside are returned, on any thread; after it they go to stderr again.
@@ -104,11 +111,4 @@ mod tests {
         );
         assert!(super::COLLECTED.lock().unwrap().is_none());
     }
-}
-
-/// Text on standard error without a newline (progress lines), never panicking.
-pub fn progress(text: &str) {
-    let mut e = io::stderr().lock();
-    let _ = e.write_all(text.as_bytes());
-    let _ = e.flush();
 }

@@ -389,8 +389,15 @@ fn auto_recirc_frac(p: &ControlParams, h: &HvacParams, s: &Sensed, cool: bool, t
         }
         RecircRule::DryBulb => {}
     }
-    let cold = p.auto_recirc_below_k >= 0.0 && s.t_amb_c < p.setpoint_c - p.auto_recirc_below_k;
-    if !cold {
+    // Cold: in full from COLD_RECIRC_RAMP_K below the line on, over a ramp, not a switch
+    // (a switch at the line made a cold UDDS's HVAC energy jump 31 % between an ambient of
+    // 11.9999 and 12.0000 °C at the 22 °C set-point; userpass13 #3).
+    let cold = if p.auto_recirc_below_k >= 0.0 {
+        ((p.setpoint_c - p.auto_recirc_below_k - s.t_amb_c) / COLD_RECIRC_RAMP_K).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    if cold == 0.0 {
         return 0.0;
     }
     // A cabin to be cooled on a cold day takes fresh air, which cools it for nothing (the
@@ -402,8 +409,15 @@ fn auto_recirc_frac(p: &ControlParams, h: &HvacParams, s: &Sensed, cool: bool, t
     let free_cooling =
         ((s.t_cabin_c - p.cool_deadband_k - tao_c) / RECIRC_COOL_RAMP_K).clamp(0.0, 1.0);
     let slack_k = s.t_glass_c - p.fog_margin_k - s.t_dew_cabin_c;
-    h.recirc_fraction * (slack_k / p.cold_recirc_band_k).clamp(0.0, 1.0) * (1.0 - free_cooling)
+    h.recirc_fraction
+        * cold
+        * (slack_k / p.cold_recirc_band_k).clamp(0.0, 1.0)
+        * (1.0 - free_cooling)
 }
+
+/// The span of ambient below `set-point − auto_recirc_below_k` over which the cold rule's
+/// recirculation comes in, K [eng]: a ramp like the others of the flap.
+const COLD_RECIRC_RAMP_K: f64 = 2.0;
 
 /// The enthalpy excess of outside over cabin air over which the flap goes from fresh air to
 /// `hvac.recirc_fraction` while cooling [eng]: 1 kJ/kg is 1 K of dry bulb, or 0.4 g/kg of
@@ -758,6 +772,14 @@ mod tests {
         let mut mild = sensed(21.0, 15.0);
         (mild.t_glass_c, mild.t_dew_cabin_c) = (15.0, 0.0);
         assert_eq!(auto_commands(&p, &h, &mild, 30.0).recirc_frac, 0.0);
+        // Between 10 and 12 K below it, over the 2 K ramp: at 11 K, half; none at the line
+        // itself (userpass13 #3: a switch there made the HVAC energy jump 31 %).
+        for (t_amb_c, want) in [(12.0, 0.0), (11.0, 0.45), (10.0, 0.9), (11.9999, 0.000045)] {
+            let mut c = sensed(21.0, t_amb_c);
+            (c.t_glass_c, c.t_dew_cabin_c) = (15.0, 0.0);
+            let r = auto_commands(&p, &h, &c, 30.0).recirc_frac;
+            assert!((r - want).abs() < 1e-9, "{t_amb_c}: {r}");
+        }
         let never = ControlParams {
             auto_recirc_below_k: -1.0,
             ..ControlParams::default()

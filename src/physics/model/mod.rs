@@ -850,11 +850,12 @@ impl Model {
     /// physical bounds, stops the run: the error names the simulated time and the node.
     #[inline(never)]
     pub fn step(&mut self, dt: f64, k0: &Kinematics, k1: &Kinematics) -> Result<(), String> {
-        self.step_piece(dt, k0, k1, true)
+        self.step_piece(dt, k0, k1, true, true)
     }
 
     /// [`step`](Self::step), or (`show` false) a later piece of one engine step, whose
-    /// start consumers do not see (they see the first piece's). Inlined into the engine's
+    /// start consumers do not see (they see the first piece's); the gear is chosen at its
+    /// start only when `shift` (the engine: at the cycle's samples and whole seconds). Inlined into the engine's
     /// loop so that it is compiled into each of its instruction-set variants
     /// (`Engine::advance_by`): the solver's dense products and eliminations then run four
     /// numbers wide where the CPU allows (≈ 10 % of a hot UDDS's instructions).
@@ -865,13 +866,16 @@ impl Model {
         k0: &Kinematics,
         k1: &Kinematics,
         show: bool,
+        shift: bool,
     ) -> Result<(), String> {
         if dt != self.lag_dt {
             self.lag_body = lag_factor(dt, self.params.vehicle.body_tau_s);
             self.lag_dt = dt;
         }
         self.refresh_solar(k0.t_s, k0.yaw_rad);
-        self.shift(k0.speed_mps);
+        if shift {
+            self.shift(k0.speed_mps);
+        }
         let e_before = self.stored_j;
         let (w_before, c_before) = (stored_water(&self.d, &self.state), self.state.c_co2());
         let mass = mass_diag(&self.d);
