@@ -22,6 +22,7 @@ use vars::{Input, Output, Ty};
 
 type Status = i32;
 const OK: Status = 0;
+const WARNING: Status = 1;
 const ERROR: Status = 3;
 
 /// `fmi3LogMessageCallback`.
@@ -47,6 +48,10 @@ pub struct Instance {
     config: CString,
     set: CString,
     start_s: f64,
+    /// The stop time given to `fmi3EnterInitializationMode`, if any: no step past it.
+    stop_s: Option<f64>,
+    /// The inputs warned of as unread in the mode they were written in (once each).
+    warned: [bool; Input::ALL.len()],
     /// Each input's value (a Boolean as 0 or 1, the mode as its enumeration value), and
     /// whether the importer set it (an input it never set leaves the config's value).
     inputs: [f64; Input::ALL.len()],
@@ -84,6 +89,8 @@ impl Instance {
             config: CString::default(),
             set: CString::default(),
             start_s: 0.0,
+            stop_s: None,
+            warned: [false; Input::ALL.len()],
             inputs,
             set_by_importer: [false; Input::ALL.len()],
             run: None,
@@ -94,14 +101,30 @@ impl Instance {
 
     /// Send an error to the importer's logger and return `fmi3Error`.
     fn fail(&self, msg: &str) -> Status {
+        self.log_line(ERROR, c"logStatusError", msg);
+        ERROR
+    }
+
+    /// A warning to the importer's logger (what the command line warns of on stderr: a
+    /// key or an input the control mode does not read); the call itself succeeds.
+    fn warn(&self, msg: &str) {
+        self.log_line(WARNING, c"logStatusWarning", msg);
+    }
+
+    fn log_line(&self, status: Status, category: &CStr, msg: &str) {
         if let Some(log) = self.log {
-            let text = format!("{}: {msg}", self.name);
+            // An instance named "" is named as the FMU (its messages read ": input …").
+            let name = if self.name.is_empty() {
+                "cabin"
+            } else {
+                &self.name
+            };
+            let text = format!("{name}: {msg}");
             let text = CString::new(text.replace('\0', " ")).unwrap_or_default();
             // SAFETY: the importer's callback, with its own environment and two C strings
             // that live through the call.
-            unsafe { log(self.env, ERROR, c"logStatusError".as_ptr(), text.as_ptr()) };
+            unsafe { log(self.env, status, category.as_ptr(), text.as_ptr()) };
         }
-        ERROR
     }
 
     fn result(&mut self, r: Result<(), String>) -> Status {
@@ -145,7 +168,16 @@ impl Instance {
                 self.inputs[i as usize] = input_of_config(i, &cfg);
             }
         }
+        let mode = cfg.model.control.mode;
         self.run = Some(Run::start(Plan::given(cfg))?);
+        let set = self.set.to_string_lossy().to_string();
+        let sets = set
+            .split([';', '\n'])
+            .map(str::trim)
+            .filter(|s| !s.is_empty());
+        for w in cabin::inert::warnings(&[mode], sets.map(|s| ("parameter set", s))) {
+            self.warn(w.strip_prefix("warning: ").unwrap_or(&w));
+        }
         for i in Input::ALL {
             if self.set_by_importer[i as usize] {
                 self.apply(i, self.inputs[i as usize])?;
@@ -269,7 +301,28 @@ impl Instance {
                 .trim_end()
                 .to_string());
         }
+        // Before the run (the Instantiated state) the climate and dashboard inputs are held
+        // to their fixed ranges as they are written, as they are during the run: a start
+        // value out of range failed fmi3EnterInitializationMode instead (userpass14 #5).
+        // The fan's range is the config's `hvac.fan_max_kg_s`, known at the start.
+        if self.run.is_none()
+            && let Some((lo, hi)) = range
+            && matches!(
+                i,
+                Input::AmbientT | Input::AmbientRh | Input::Setpoint | Input::Heat
+            )
+            && !(lo..=hi).contains(&v)
+        {
+            let unit = if unit == "1" { "" } else { unit };
+            return Err(format!("input {name} = {v}: allowed {lo} to {hi} {unit}")
+                .trim_end()
+                .to_string());
+        }
+        if self.run.is_none() && i == Input::Mode && vars::mode_of(v as i64).is_none() {
+            return Err(format!("input control_mode = {v}: allowed 1 to 4"));
+        }
         if self.run.is_some() {
+            self.warn_unread(i);
             if self.apply(i, v)? {
                 // The outputs show the change at once (the importer may read them before the
                 // next step; userpass8 #4): the loads and the HVAC under the new setting. Only
@@ -283,6 +336,32 @@ impl Instance {
         self.inputs[i as usize] = v;
         self.set_by_importer[i as usize] = true;
         Ok(())
+    }
+
+    /// A dashboard input written in a mode that does not read it (the fan, the heat dial,
+    /// the AC or recirculation buttons in auto, the set-point in manual) is warned of once.
+    fn warn_unread(&mut self, i: Input) {
+        let key = match i {
+            Input::Fan => "hvac.fan_kg_s",
+            Input::Heat => "hvac.heat",
+            Input::Ac => "hvac.ac",
+            Input::Recirc => "hvac.recirc",
+            Input::Setpoint => "control.setpoint_c",
+            _ => return,
+        };
+        let Some(mode) = self.engine().map(|e| e.params().control.mode) else {
+            return;
+        };
+        if let Some(why) = cabin::inert::why(mode, key)
+            && !self.warned[i as usize]
+        {
+            self.warned[i as usize] = true;
+            self.warn(&format!(
+                "input {}: control.mode {} does not read {key}: {why}",
+                i.info().1,
+                mode.name()
+            ));
+        }
     }
 
     /// An input as a setting of the run (the kinematic ones are read at each step). Returns
@@ -345,6 +424,15 @@ impl Instance {
         if !t.is_finite() || (t - now).abs() > 1e-6 * now.abs().max(1.0) {
             return Err(format!(
                 "fmi3DoStep at t = {t} s, but the FMU is at t = {now} s"
+            ));
+        }
+        // FMI 3.0 (fmi3EnterInitializationMode): past a defined stop time the FMU must
+        // return fmi3Error.
+        if let Some(stop) = self.stop_s
+            && t + h > stop + 1e-9 * stop.abs().max(1.0)
+        {
+            return Err(format!(
+                "fmi3DoStep from t = {t} s by {h} s: past the stop time {stop} s given to fmi3EnterInitializationMode"
             ));
         }
         let mut r = Ok(());
@@ -623,8 +711,8 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     _tolerance_defined: bool,
     _tolerance: f64,
     start_time: f64,
-    _stop_time_defined: bool,
-    _stop_time: f64,
+    stop_time_defined: bool,
+    stop_time: f64,
 ) -> Status {
     unsafe {
         with(instance, |inst| {
@@ -637,7 +725,13 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
             if !start_time.is_finite() {
                 return inst.fail(&format!("start time {start_time}: not a number"));
             }
+            if stop_time_defined && !(stop_time >= start_time) {
+                return inst.fail(&format!(
+                    "stop time {stop_time} s: before the start time {start_time} s"
+                ));
+            }
             inst.start_s = start_time;
+            inst.stop_s = stop_time_defined.then_some(stop_time);
             let r = inst.start();
             if r.is_ok() {
                 inst.phase = Phase::Initialization;

@@ -584,6 +584,10 @@ pub fn model_description() -> String {
         w,
         r#"    <Category name="logStatusError" description="Why a call returned fmi3Error: cabin's one-line message"/>"#
     );
+    let _ = writeln!(
+        w,
+        r#"    <Category name="logStatusWarning" description="What the command line warns of: a parameter key or an input the control mode does not read"/>"#
+    );
     let _ = writeln!(w, "  </LogCategories>");
     let _ = writeln!(
         w,

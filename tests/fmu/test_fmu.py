@@ -417,3 +417,63 @@ def test_a_start_date_without_a_weather_file_is_refused_as_play_refuses_it(unzip
         i.start()
     assert any("needs a weather file" in m for m in i.log), i.log
     i.fmu.freeInstance()
+
+
+def test_a_first_step_of_a_subnormal_length_then_ordinary_ones(unzipped, md):
+    # The second step hung the host at 100 % CPU: the solver's suggestion after a step of
+    # 5e-324 s divided the next one into steps of 0 s (userpass14 #1).
+    i = Instance(unzipped, md, "tiny")
+    i.start()
+    i.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=5e-324)
+    i.fmu.doStep(currentCommunicationPoint=5e-324, communicationStepSize=1.0)
+    i.fmu.doStep(currentCommunicationPoint=1.0, communicationStepSize=0.5)
+    assert math.isfinite(i.get("t_cabin_c"))
+    i.fmu.terminate()
+    i.fmu.freeInstance()
+
+
+def test_no_step_past_a_defined_stop_time(unzipped, md):
+    # FMI 3.0: past a defined stop time the FMU returns fmi3Error (it stepped on).
+    i = Instance(unzipped, md, "stop")
+    i.fmu.enterInitializationMode(startTime=0.0, stopTime=2.0)
+    i.fmu.exitInitializationMode()
+    i.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0)
+    i.fmu.doStep(currentCommunicationPoint=1.0, communicationStepSize=1.0)
+    with pytest.raises(FMICallException) as e:
+        i.fmu.doStep(currentCommunicationPoint=2.0, communicationStepSize=1.0)
+    assert e.value.status == 3
+    assert any("past the stop time 2 s" in m for m in i.log), i.log
+    i.fmu.freeInstance()
+    j = Instance(unzipped, md, "backwards")
+    with pytest.raises(FMICallException):
+        j.fmu.enterInitializationMode(startTime=100.0, stopTime=50.0)
+    assert any("before the start time" in m for m in j.log), j.log
+    j.fmu.freeInstance()
+
+
+def test_a_start_value_out_of_range_is_refused_when_written(unzipped, md):
+    # It was taken, then failed fmi3EnterInitializationMode (userpass14 #5).
+    i = Instance(unzipped, md, "early")
+    with pytest.raises(FMICallException) as e:
+        i.set("t_amb_c", 90.0)
+    assert e.value.status == 3
+    assert any("t_amb_c = 90" in m and "allowed -40 to 55" in m for m in i.log), i.log
+    i.set("t_amb_c", 35.0)
+    i.start()
+    assert i.get("t_amb_c") == 35.0
+    i.fmu.terminate()
+    i.fmu.freeInstance()
+
+
+def test_keys_and_inputs_the_mode_does_not_read_are_warned_of(unzipped, md):
+    # The command line warns of them on stderr; the FMU said nothing (userpass14 #6).
+    i = Instance(unzipped, md, "", set="control.mode=auto; hvac.fan_kg_s=0.1")
+    i.start()
+    assert any(m.startswith("cabin: parameter set hvac.fan_kg_s=0.1: control.mode auto does not read")
+               for m in i.log), i.log
+    i.set("fan_kg_s", 0.12)
+    i.set("fan_kg_s", 0.11)
+    said = [m for m in i.log if m.startswith("cabin: input fan_kg_s: control.mode auto does not read")]
+    assert len(said) == 1, i.log
+    i.fmu.terminate()
+    i.fmu.freeInstance()
