@@ -947,3 +947,39 @@ fn the_drag_takes_the_ambient_air_density() {
     // 70 kPa: 0.71 of sea level's density at 20 °C, the drag cheaper than either.
     assert!(at[2] < at[1], "{at:?}");
 }
+
+/// A cabin that exchanges no air while its occupants breathe fills with CO₂: past a tenth of
+/// the air (beyond the model's trace gas and what people survive) the run stops and says
+/// why, where it ran on to 311 million ppm with exit 0 (userpass14 #15). By mass balance, 9
+/// occupants at 1 g/s into 0.5 m³ (≈ 0.6 kg of air) pass 100,000 ppm (≈ 0.15 kg/kg) in
+/// about 10 s; the same car with the default infiltration stays far below it.
+#[test]
+fn a_sealed_cabin_full_of_co2_stops_the_run() {
+    let sealed = [
+        "occupants.count=9",
+        "occupants.co2_g_s=1",
+        "cabin.volume_m3=0.5",
+        "ventilation.infiltration_min_kg_s=0",
+        "ventilation.leak_area_m2=0",
+        "hvac.fan_kg_s=0",
+        "hvac.recirc=true",
+        "hvac.recirc_fraction=1",
+    ];
+    let mut e = Engine::new(
+        config(&sealed),
+        cycle::load("park:600", Path::new(".")).unwrap(),
+    )
+    .unwrap();
+    while !e.finished() {
+        e.advance();
+    }
+    let err = e.error().expect("the run stops");
+    assert!(err.starts_with("solver: cabin CO₂ at "), "{err}");
+    assert!(e.time_s() > 5.0 && e.time_s() < 20.0, "{}", e.time_s());
+    let open = config(&["occupants.count=1", "hvac.fan_kg_s=0.05"]);
+    let mut e = Engine::new(open, cycle::load("park:600", Path::new(".")).unwrap()).unwrap();
+    while !e.finished() {
+        e.advance();
+    }
+    assert!(e.error().is_none() && e.summary(0.0).co2_final_ppm < 5000.0);
+}

@@ -1027,9 +1027,23 @@ impl Model {
                 t_s
             ));
         }
+        // CO₂ is a trace gas in the model's air (its properties are dry air's and water's):
+        // a sealed cabin whose occupants breathe for hours left it at 311 million ppm, 31,000 %
+        // by volume, with exit 0 (userpass14 #15). A tenth of the air is far past that
+        // assumption and past what people survive (NIOSH's IDLH: 40,000 ppm).
+        let ppm = crate::physics::psychro::co2_ppm_from_ratio(self.state.c_co2());
+        if ppm > MAX_CO2_PPM {
+            self.state.x = Vars::from_vec(x_start);
+            return Err(format!(
+                "solver: cabin CO₂ at {ppm:.0} ppm, a tenth of the air, at t = {t_s:.3} s: beyond what the model holds (CO₂ a trace gas) and what people survive; the cabin barely exchanges its air (check ventilation.infiltration_min_kg_s, ventilation.leak_area_m2, hvac.recirc_fraction and the fan)"
+            ));
+        }
         Ok(())
     }
 }
+
+/// The most CO₂ the model holds, ppm (10 % of the air by volume).
+const MAX_CO2_PPM: f64 = 100_000.0;
 
 /// The evaluations of one ROS2 step: at its end (stage 2, kinematics `kb`) and near its
 /// start for the Jacobian (kinematics `ka`, the controller's commands held at `frozen`).
