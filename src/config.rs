@@ -530,7 +530,8 @@ impl ConfigBuilder {
             })?;
         let set = |k: &str| self.origins.iter().any(|(o, _, _)| o == k);
         cfg.validate_set(&set).map_err(|msg| {
-            let key = msg.split(' ').next().unwrap_or("");
+            // "KEY = VALUE …" or "KEY: …" (weather.start's).
+            let key = msg.split(' ').next().unwrap_or("").trim_end_matches(':');
             if self.origins.iter().any(|(k, _, _)| k == key) {
                 format!("{}: {msg}", self.origin(key))
             } else {
@@ -996,6 +997,17 @@ mod plain_errors {
         let mut b = super::ConfigBuilder::new();
         b.set("occupants.count=99999999999").unwrap();
         assert!(!b.build().unwrap_err().contains("too large a whole"));
+    }
+
+    /// A bad `weather.start` in a file names its file and line (it said only
+    /// "weather.start: …"; userpass12 #9).
+    #[test]
+    fn a_bad_weather_start_names_its_file_and_line() {
+        let mut b = super::ConfigBuilder::new();
+        b.file_text("w.toml", "# a\n[weather]\nstart = \"13-45T99:99\"\n")
+            .unwrap();
+        let e = b.build().unwrap_err();
+        assert!(e.starts_with("w.toml: line 3: weather.start: "), "{e}");
     }
 
     /// `[control] mode = 2` used to say "expected string or map" (serde's enum forms).

@@ -725,7 +725,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
             if !start_time.is_finite() {
                 return inst.fail(&format!("start time {start_time}: not a number"));
             }
-            if stop_time_defined && !(stop_time >= start_time) {
+            if stop_time_defined && (stop_time.is_nan() || stop_time < start_time) {
                 return inst.fail(&format!(
                     "stop time {stop_time} s: before the start time {start_time} s"
                 ));
