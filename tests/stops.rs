@@ -378,3 +378,26 @@ fn sigint_during_a_procedure_s_runs_says_where_it_stopped() {
     );
     assert!(!d.join("p.json").exists());
 }
+
+/// The workbench reading an input that blocks (a config that is a FIFO nobody writes, read
+/// before the terminal is taken): SIGINT used to be ignored there, and SIGTERM and SIGHUP
+/// too; only SIGKILL ended it (userpass12 #2). It ends as `play` does.
+#[test]
+fn sigint_stops_the_workbench_waiting_on_a_fifo_config() {
+    for (sig, code) in [("INT", 130), ("TERM", 143)] {
+        let d = tmp(&format!("fifo-tui-{sig}"));
+        mkfifo(&d.join("c.toml"));
+        let mut child = spawn(&d, &["tui", "--config", "c.toml"]);
+        wait_ready(&mut child);
+        std::thread::sleep(Duration::from_millis(300));
+        signal(&child, sig);
+        let o = ended_within(child, 10, "FIFO config in the workbench");
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(code), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains(&format!("stopped by SIG{sig} before the run")),
+            "{}",
+            stderr(&o)
+        );
+    }
+}

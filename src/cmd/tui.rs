@@ -33,7 +33,9 @@ pub fn run_default() -> Result<ExitCode, Fail> {
         cycles_dir: cycles_dir(),
         ..Default::default()
     };
-    let stop = Stop::on_signals();
+    // Headless until the terminal is the workbench's (`tui::run`): a signal while it
+    // reads an input that blocks (a FIFO nobody writes) ends it, as it ends `play`.
+    let stop = Stop::headless();
     crate::tui::run(&opts, &stop)?;
     Ok(status(&stop))
 }
@@ -51,7 +53,9 @@ pub fn run(a: TuiArgs) -> Result<ExitCode, Fail> {
         cycles_dir: cycles_dir(),
         rerun: a.rerun,
     };
-    let stop = Stop::on_signals();
+    // Headless until the terminal is the workbench's (`tui::run`): a signal while it
+    // reads an input that blocks (a FIFO nobody writes) ends it, as it ends `play`.
+    let stop = Stop::headless();
     crate::tui::run(&opts, &stop)?;
     Ok(status(&stop))
 }

@@ -97,6 +97,9 @@ pub fn run(opts: &TuiOptions, stop: &Stop) -> Result<(), String> {
     }
     app.mirror_to(mirror)?;
 
+    // From here the workbench answers signals itself (it restores the terminal first): the
+    // headless exit that ended the loading above must not cut in.
+    let _own_signals = crate::stop::finishing();
     let mut terminal = init_terminal().map_err(|e| format!("terminal: {e}"))?;
     let theme = Theme::from_env();
     // A panic restores the terminal (the hook) and still flushes the trace and the
