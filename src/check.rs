@@ -81,7 +81,8 @@ pub fn read_text(p: &Path, max: u64) -> Result<String, String> {
 /// an ASCII character and a zero byte in either order (Windows' "Unicode" save).
 pub fn utf16(bytes: &[u8]) -> Option<&'static str> {
     let bom = bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]);
-    let bare = matches!(bytes, [a, 0, ..] | [0, a, ..] if a.is_ascii_graphic());
+    let bare =
+        matches!(bytes, [a, 0, ..] | [0, a, ..] if a.is_ascii_graphic() || a.is_ascii_whitespace());
     (bom || bare).then_some("the file is UTF-16: save it as UTF-8")
 }
 
@@ -262,6 +263,9 @@ mod tests {
         }
         std::fs::remove_file(&p).unwrap();
         assert_eq!(utf16(b"t_s,v\n"), None);
+        // A UTF-16 file that starts with a line end or a space (review33 #8).
+        let blank: Vec<u8> = "\n t_s".encode_utf16().flat_map(u16::to_le_bytes).collect();
+        assert!(utf16(&blank).is_some());
     }
 
     #[test]

@@ -704,11 +704,14 @@ impl Engine {
                 ka.t_s = a;
                 seg_end = self.cycle.segment_end_s(nudged, self.segment.index());
             }
-            let b = if seg_end > a + 1e-9 && seg_end < t1 - 1e-9 {
-                seg_end
-            } else {
-                t1
-            };
+            // Pieces end at the cycle's samples and at whole seconds (a step that does not
+            // divide 1 s, or samples off the whole seconds, would otherwise start no piece
+            // at some whole seconds, and shift there later than the default's run).
+            let whole = a.floor() + 1.0;
+            let b = [seg_end, whole]
+                .into_iter()
+                .filter(|&x| x > a + 1e-9 && x < t1 - 1e-9)
+                .fold(t1, f64::min);
             // The piece's end as its own segment reaches it (the left limit at a sample).
             let mut kb = ka;
             kb.t_s = b;
@@ -807,7 +810,10 @@ impl Engine {
             let k0 = given_kinematics(g, (t - t0) / dt_s, t);
             let k1 = given_kinematics(g, (t1 - t0) / dt_s, t1);
             self.last_t_s = t;
-            if let Err(e) = self.model.step(t1 - t, &k0, &k1) {
+            // The gear at the communication point (the importer's sample) and at whole
+            // seconds, as a cycle's run chooses it: a finer `sim.dt_s` converges.
+            let shift = i == 1 || (t - t.round()).abs() <= 1e-9;
+            if let Err(e) = self.model.step_piece(t1 - t, &k0, &k1, true, shift) {
                 self.error = Some(e.clone());
                 return Err(e);
             }

@@ -52,6 +52,10 @@ pub struct Instance {
     stop_s: Option<f64>,
     /// The inputs warned of as unread in the mode they were written in (once each).
     warned: [bool; Input::ALL.len()],
+    /// Whether warnings are logged (`loggingOn`, `fmi3SetDebugLogging`; errors always are),
+    /// and whether one was since the last call returned (which then returns fmi3Warning).
+    log_warnings: bool,
+    warned_now: bool,
     /// Each input's value (a Boolean as 0 or 1, the mode as its enumeration value), and
     /// whether the importer set it (an input it never set leaves the config's value).
     inputs: [f64; Input::ALL.len()],
@@ -91,6 +95,8 @@ impl Instance {
             start_s: 0.0,
             stop_s: None,
             warned: [false; Input::ALL.len()],
+            log_warnings: true,
+            warned_now: false,
             inputs,
             set_by_importer: [false; Input::ALL.len()],
             run: None,
@@ -107,8 +113,11 @@ impl Instance {
 
     /// A warning to the importer's logger (what the command line warns of on stderr: a
     /// key or an input the control mode does not read); the call itself succeeds.
-    fn warn(&self, msg: &str) {
-        self.log_line(WARNING, c"logStatusWarning", msg);
+    fn warn(&mut self, msg: &str) {
+        self.warned_now = true;
+        if self.log_warnings {
+            self.log_line(WARNING, c"logStatusWarning", msg);
+        }
     }
 
     fn log_line(&self, status: Status, category: &CStr, msg: &str) {
@@ -129,8 +138,17 @@ impl Instance {
 
     fn result(&mut self, r: Result<(), String>) -> Status {
         match r {
-            Ok(()) => OK,
+            Ok(()) => self.ok(),
             Err(e) => self.fail(&e),
+        }
+    }
+
+    /// fmi3OK, or fmi3Warning when the call logged a warning (FMI 3.0 pairs the two).
+    fn ok(&mut self) -> Status {
+        if std::mem::take(&mut self.warned_now) {
+            WARNING
+        } else {
+            OK
         }
     }
 
@@ -168,19 +186,26 @@ impl Instance {
                 self.inputs[i as usize] = input_of_config(i, &cfg);
             }
         }
-        let mode = cfg.model.control.mode;
         self.run = Some(Run::start(Plan::given(cfg))?);
+        for i in Input::ALL {
+            if self.set_by_importer[i as usize] {
+                self.apply(i, self.inputs[i as usize])?;
+            }
+        }
+        // Judged in the mode the run starts in, the importer's `control_mode` start value
+        // applied (review33 #4): the config's keys, then the dashboard's start values.
+        let mode = self.engine().map(|e| e.params().control.mode);
         let set = self.set.to_string_lossy().to_string();
         let sets = set
             .split([';', '\n'])
             .map(str::trim)
             .filter(|s| !s.is_empty());
-        for w in cabin::inert::warnings(&[mode], sets.map(|s| ("parameter set", s))) {
+        for w in cabin::inert::warnings(&Vec::from_iter(mode), sets.map(|s| ("parameter set", s))) {
             self.warn(w.strip_prefix("warning: ").unwrap_or(&w));
         }
         for i in Input::ALL {
             if self.set_by_importer[i as usize] {
-                self.apply(i, self.inputs[i as usize])?;
+                self.warn_unread(i);
             }
         }
         self.show_now();
@@ -596,7 +621,9 @@ fn each<T>(
             status = inst.fail(&e);
         }
     }
-    status
+    // A warning logged on the way (an input the mode does not read) and no error.
+    let warned = inst.ok();
+    status.max(warned)
 }
 
 #[unsafe(no_mangle)]
@@ -692,15 +719,28 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
 }
 
 /// # Safety
-/// FMI 3.0 `fmi3SetDebugLogging`. Errors are always logged; there is nothing else to log.
+/// FMI 3.0 `fmi3SetDebugLogging`: switches the warnings (category `logStatusWarning`,
+/// or every category when none is named); errors are always logged.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetDebugLogging(
     instance: *mut c_void,
-    _logging_on: bool,
-    _n_categories: usize,
-    _categories: *const *const c_char,
+    logging_on: bool,
+    n_categories: usize,
+    categories: *const *const c_char,
 ) -> Status {
-    unsafe { with(instance, |_| OK) }
+    unsafe {
+        with(instance, |inst| {
+            let named = slice(categories, n_categories);
+            let warnings = named.is_empty()
+                || named
+                    .iter()
+                    .any(|&c| cstr_arg(c).is_some_and(|c| c.to_bytes() == b"logStatusWarning"));
+            if warnings {
+                inst.log_warnings = logging_on;
+            }
+            OK
+        })
+    }
 }
 
 /// # Safety

@@ -35,7 +35,19 @@ class CabinWarning(UserWarning):
 def _warn(lines):
     for line in lines:
         text = line[len("warning: "):] if line.startswith("warning: ") else line
-        warnings.warn(text, CabinWarning, stacklevel=3)
+        warnings.warn(text, CabinWarning, stacklevel=4)
+
+
+def _call(f, *args):
+    """A native call: its warnings issued before its error is raised (a run that fails
+    after warning of a key it does not read says both)."""
+    try:
+        return f(*args)
+    except ValueError as e:
+        if len(e.args) == 2 and isinstance(e.args[1], list):
+            _warn(e.args[1])
+            raise ValueError(e.args[0]) from None
+        raise
 
 
 def _value(v):
@@ -97,8 +109,8 @@ def play(cycle="lap", config=None, set=None, climate=None, rate=1.0, repeat=1,
     Returns (trace, summary): the trace's columns as ``cabin play --out`` writes them, one row
     per output instant, and the summary as ``--summary`` writes it.
     """
-    names, columns, summary, whole, said = _native.play(
-        str(cycle), _paths(config), climate, _sets(set), os.fspath(cycles_dir),
+    names, columns, summary, whole, said = _call(
+        _native.play, str(cycle), _paths(config), climate, _sets(set), os.fspath(cycles_dir),
         float(rate), _whole("repeat", repeat, 1))
     _warn(said)
     # The columns the CSV writes as whole numbers (the gear, the 0/1 flags) are integers.
@@ -121,9 +133,9 @@ def sweep(cycle="lap", grid=None, config=None, set=None, climate=None, jobs=None
     if jobs is not None:
         every = " (or None for every core)"
         jobs = _whole("jobs", jobs, 1, " of worker threads" + every, " worker thread" + every)
-    rows, fields, said = _native.sweep([str(c) for c in cycles_], climates, _paths(config),
-                                 _sets(set), axes, os.fspath(cycles_dir),
-                                 jobs or os.cpu_count() or 1)
+    rows, fields, said = _call(_native.sweep, [str(c) for c in cycles_], climates,
+                               _paths(config), _sets(set), axes, os.fspath(cycles_dir),
+                               jobs or os.cpu_count() or 1)
     _warn(said)
     records = []
     for run, cyc, clim, values, summary in rows:

@@ -16,6 +16,12 @@ fn err(e: String) -> PyErr {
     PyValueError::new_err(e)
 }
 
+/// An error after warnings: both go to Python, the warnings first (the wrapper issues them
+/// through `warnings`, then raises the message; they were lost; review33 #3).
+fn err_after(e: String, warnings: &[String]) -> PyErr {
+    PyValueError::new_err((e, warnings.to_vec()))
+}
+
 /// Run a cycle as `cabin play` does: the trace's columns (names and values, one per output
 /// instant), the summary as JSON, and the names of the columns the CSV writes as whole
 /// numbers (gear, flags).
@@ -57,9 +63,9 @@ fn play(
     let stop = AtomicBool::new(false);
     let (done, warnings) =
         collect_warnings(|| cabin::play::run_observed(&opts, &stop, Some(&mut observe)));
-    let done = done.map_err(err)?;
+    let done = done.map_err(|e| err_after(e, &warnings))?;
     if let Some(why) = &done.summary.incomplete {
-        return Err(err(why.clone()));
+        return Err(err_after(why.clone(), &warnings));
     }
     let summary = serde_json::to_string(&done.summary).map_err(|e| err(e.to_string()))?;
     let names = COLUMNS.iter().map(|(n, _)| *n).collect();
@@ -104,9 +110,9 @@ fn sweep(
         shard: Shard::default(),
     };
     let (r, warnings) = collect_warnings(|| cabin::report::sweep::run(&o));
-    let r = r.map_err(err)?;
+    let r = r.map_err(|e| err_after(e, &warnings))?;
     if let Some(e) = r.errors.first() {
-        return Err(err(e.clone()));
+        return Err(err_after(e.clone(), &warnings));
     }
     let fields = r
         .summaries

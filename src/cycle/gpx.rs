@@ -804,19 +804,25 @@ impl GpxRoute {
         (zb - za) / (b - a)
     }
 
-    /// Every point against the road half a grade window before and after it: a spike
+    /// Every point against the road a grade window before and after it: a spike
     /// narrower than the window can sit inside every window the samples take, both ends on
     /// the road beside it, and be driven flat (a 4,900 m spike in a 66 m route was), while
     /// the same spike in a longer route was refused by the grade the samples took.
     fn refuse_spikes(&self, window_m: f64) -> Result<(), CycleError> {
+        // Over the window itself, as sensitive as the grade the samples take (half a window
+        // refused a 26 m step that drove), within half the route when it is shorter.
         let len = self.length_m();
-        let h = 0.5 * window_m.min(len);
+        let h = window_m.min(0.5 * len);
         if h < 1e-9 {
             return Ok(());
         }
         // The steepest point is named: its neighbours see it inside their half windows.
         let (mut hint, mut worst) = (0, None::<(usize, f64, f64, f64)>);
         for (k, (&d, &z)) in self.s_m.iter().zip(&self.z_m).enumerate() {
+            // Of fixes at one place only the last is on the road (`at` takes it).
+            if self.s_m.get(k + 1) == Some(&d) {
+                continue;
+            }
             for e in [d - h, d + h] {
                 if !(-1e-9..=len + 1e-9).contains(&e) {
                     continue;

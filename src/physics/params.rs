@@ -308,7 +308,7 @@ fn specs() -> Vec<Spec<ModelParams>> {
         num("control.fog_margin_k", |p: &M| p.control.fog_margin_k, 0.0, 20.0, "auto: defog when cabin dew point > windshield − this"),
         other("control.auto_recirc", Type::Choice(&["enthalpy", "dry_bulb"]), "auto, cooling: recirculate while outside air's enthalpy > the cabin's (ASHRAE 90.1 differential enthalpy), or while ambient > set-point + auto_recirc_above_k"),
         num("control.auto_recirc_above_k", |p: &M| p.control.auto_recirc_above_k, -1.0, 50.0, "auto, auto_recirc = \"dry_bulb\": recirculate when ambient > set-point + this (−1: never)"),
-        num("control.auto_recirc_below_k", |p: &M| p.control.auto_recirc_below_k, -1.0, 50.0, "auto: partial recirculation while heating when ambient < set-point − this (−1: never)"),
+        num("control.auto_recirc_below_k", |p: &M| p.control.auto_recirc_below_k, -1.0, 50.0, "auto: partial recirculation while heating when ambient < set-point − this, in full 2 K below it (−1: never)"),
         num("control.cold_recirc_band_k", |p: &M| p.control.cold_recirc_band_k, 0.1, 20.0, "auto: recirculation reaches hvac.recirc_fraction with this much fogging slack beyond fog_margin_k [eng]"),
         num("control.pulldown_s", |p: &M| p.control.pulldown_s, 1.0, 100000.0, "ideal: pull-down time t_p"),
         num("control.ideal_heat_max_w", |p: &M| p.control.ideal_heat_max_w, 0.0, 100000.0, "ideal: heating bound (cooling: evap_q_max_w)"),

@@ -4,6 +4,7 @@ Run by .ci/fmu_python.sh with CABIN_FMU (the bundled cabin.fmu) and CABIN_BIN (t
 binary, for `cabin play` as the reference) in the environment.
 """
 
+import ctypes
 import json
 import math
 import os
@@ -475,5 +476,25 @@ def test_keys_and_inputs_the_mode_does_not_read_are_warned_of(unzipped, md):
     i.set("fan_kg_s", 0.11)
     said = [m for m in i.log if m.startswith("cabin: input fan_kg_s: control.mode auto does not read")]
     assert len(said) == 1, i.log
+    i.fmu.terminate()
+    i.fmu.freeInstance()
+
+
+def test_warnings_judge_the_starting_mode_and_return_fmi3warning(unzipped, md):
+    # The config's mode was judged before the importer's control_mode start value; and a
+    # warning came with fmi3OK (review33 #4, #6).
+    i = Instance(unzipped, md, "modes", set="control.mode=auto; hvac.fan_kg_s=0.1")
+    i.fmu.setInt64([i.vr["control_mode"]], [1])  # manual
+    i.start()
+    assert not any("does not read hvac.fan_kg_s" in m for m in i.log), i.log
+    i.fmu.setInt64([i.vr["control_mode"]], [2])  # auto
+    status = i.fmu.fmi3SetFloat64(i.fmu.component, (ctypes.c_uint32 * 1)(i.vr["fan_kg_s"]), 1,
+                                  (ctypes.c_double * 1)(0.12), 1)
+    assert status == 1, status  # fmi3Warning
+    assert any("input fan_kg_s: control.mode auto does not read" in m for m in i.log), i.log
+    n = len(i.log)
+    i.fmu.setDebugLogging(False, ["logStatusWarning"])
+    i.set("heat", 0.5)
+    assert len(i.log) == n, i.log
     i.fmu.terminate()
     i.fmu.freeInstance()

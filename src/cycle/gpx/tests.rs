@@ -542,13 +542,26 @@ fn routes_keep_the_limits_of_cycles() {
     let e = drive(&spike).unwrap_err();
     assert_eq!(e.line, Some(7), "{e}");
     assert!(
-        e.msg
-            .contains("this point is 4900 m above the road 25 m before it"),
+        e.msg.contains("this point is 4900 m above the road 33 m "),
         "{e}"
     );
     // GPS elevation noise of ±3 m a point is a road, not a glitch.
     let noisy = gpx(&points(&|k| if k % 2 == 0 { 103.0 } else { 97.0 }));
     assert!(drive(&noisy).is_ok());
+    // Fixes at one place before the drive (a logger waiting for its altitude): only the
+    // last is on the road, as the grade takes it (review33 #5).
+    let road: String = (0..7)
+        .map(|k| {
+            let t = format!("2020-01-01T00:01:{:02}Z", 10 * k);
+            pt(45.0 + 1e-4 * k as f64, &t, 120.0)
+        })
+        .collect();
+    let waiting = gpx(&format!(
+        "{}{}{road}",
+        pt(45.0, "2020-01-01T00:00:00Z", 0.0),
+        pt(45.0, "2020-01-01T00:00:01Z", 0.0)
+    ));
+    assert!(drive(&waiting).is_ok(), "{:?}", drive(&waiting).err());
 }
 
 /// ISO-8859-1 files are read when they say so; other encodings are refused by name.

@@ -715,7 +715,12 @@ impl Model {
     /// the first step and after the last).
     pub fn peek(&mut self, k: &Kinematics) {
         self.refresh_solar(k.t_s, k.yaw_rad);
-        self.shift(k.speed_mps);
+        // The gear only where a step starting here would choose it too (a whole second):
+        // the workbench peeks at every frame, and a shift there was kept by the steps that
+        // followed, so the run's numbers moved with the frames (review33 #1).
+        if (k.t_s - k.t_s.round()).abs() <= 1e-9 {
+            self.shift(k.speed_mps);
+        }
         let mut e = Eval::default();
         let x = self.state.x.to_vec();
         self.evaluate(&x, k, &mut e);
