@@ -1387,6 +1387,27 @@ mod tests {
         assert!(one.iter().max() >= Some(&4), "{:?}", one.iter().max());
         assert_eq!(gears("0.25"), one);
         assert_eq!(gears("0.05"), one);
+        // A step that does not divide 1 s (0.4 s never starts a piece at the odd whole
+        // seconds) on a cycle whose samples are half a second off them (review33 #2).
+        let shifted = crate::cycle::load("park:0.5+udds", dir).unwrap();
+        let gears_of = |dt: &str| {
+            let mut b = crate::config::ConfigBuilder::default();
+            b.set(&format!("sim.dt_s={dt}")).unwrap();
+            let mut e = Engine::new(b.build().unwrap(), shifted.clone()).unwrap();
+            let mut g = Vec::new();
+            while !e.finished() {
+                e.advance();
+                let t = e.time_s();
+                // The state reached, as a row shows it (`signals` alone shows the last
+                // step's start: 1.6 s at 0.4 s steps, 1 s at 1 s steps).
+                if (t - t.round()).abs() < 1e-9 && (t.round() as i64) % 2 == 0 {
+                    e.peek();
+                    g.push(e.signals().gear);
+                }
+            }
+            g
+        };
+        assert_eq!(gears_of("0.4"), gears_of("1"));
     }
 
     /// Irradiance given from outside takes the place of the sun's (docs/model.md, "Sun"):
