@@ -532,10 +532,18 @@ impl ConfigBuilder {
         cfg.validate_set(&set).map_err(|msg| {
             // "KEY = VALUE …" or "KEY: …" (weather.start's).
             let key = msg.split(' ').next().unwrap_or("").trim_end_matches(':');
-            if self.origins.iter().any(|(k, _, _)| k == key) {
-                format!("{}: {msg}", self.origin(key))
-            } else {
-                msg
+            // The key the message is about, or else a key the user gave that it names (a
+            // rule between two keys: `--set vehicle.gear_ratios=[2]` makes the upshift
+            // speeds wrong, and was not named; userpass12 #9).
+            let given = self
+                .origins
+                .iter()
+                .rev()
+                .find(|(k, _, _)| k == key)
+                .or_else(|| self.origins.iter().rev().find(|(k, _, _)| names(&msg, k)));
+            match given {
+                Some((k, _, _)) => format!("{}: {msg}", self.origin(k)),
+                None => msg,
             }
         })?;
         // `[tui.keys]` is checked with the rest, whichever command runs (a bad binding used
@@ -569,6 +577,16 @@ impl ConfigBuilder {
             None => "config".into(),
         }
     }
+}
+
+/// Whether `msg` names `key` as a whole key (not `hvac.ac` inside `hvac.ac_lockout_c`).
+fn names(msg: &str, key: &str) -> bool {
+    msg.match_indices(key).any(|(i, _)| {
+        let after = msg[i + key.len()..].chars().next();
+        let before = msg[..i].chars().next_back();
+        let part = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '.');
+        !part(after) && !part(before)
+    })
 }
 
 /// Split `a.b.c=VALUE`; VALUE is read as a TOML value (`true`, `0.1`, `"x"`, `[1, 2]`) or,
@@ -997,6 +1015,19 @@ mod plain_errors {
         let mut b = super::ConfigBuilder::new();
         b.set("occupants.count=99999999999").unwrap();
         assert!(!b.build().unwrap_err().contains("too large a whole"));
+    }
+
+    /// A key whose change breaks a rule with another names where it was given (the
+    /// upshift speeds a new gear count leaves wrong said no `--set`; userpass12 #9).
+    #[test]
+    fn a_rule_broken_by_another_key_names_that_key() {
+        let mut b = super::ConfigBuilder::new();
+        b.set("vehicle.gear_ratios=[2]").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(
+            e.starts_with("--set vehicle.gear_ratios=[2]: vehicle.upshift_kmh = "),
+            "{e}"
+        );
     }
 
     /// A bad `weather.start` in a file names its file and line (it said only

@@ -465,7 +465,7 @@ fn joints() -> Vec<Joint<ModelParams>> {
                 let (up, g) = (&p.vehicle.upshift_kmh, &p.vehicle.gear_ratios);
                 if up.len() + 1 != g.len() {
                     return Err(format!(
-                        "vehicle.upshift_kmh = {up:?}: needs {} speeds for {} gears",
+                        "vehicle.upshift_kmh = {up:?}: needs {} speeds for the {} gears of vehicle.gear_ratios",
                         g.len() - 1,
                         g.len()
                     ));
