@@ -581,11 +581,14 @@ impl ConfigBuilder {
 
 /// Whether `msg` names `key` as a whole key (not `hvac.ac` inside `hvac.ac_lockout_c`).
 fn names(msg: &str, key: &str) -> bool {
+    let part = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
     msg.match_indices(key).any(|(i, _)| {
-        let after = msg[i + key.len()..].chars().next();
+        let mut after = msg[i + key.len()..].chars();
+        let next = after.next();
+        // A full stop ends a sentence; a dot and more of a name continue the key.
+        let longer = part(next) || (next == Some('.') && part(after.next()));
         let before = msg[..i].chars().next_back();
-        let part = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '.');
-        !part(after) && !part(before)
+        !longer && !part(before) && before != Some('.')
     })
 }
 
