@@ -32,10 +32,12 @@ class CabinWarning(UserWarning):
     read, a weather file's filled hours, …), through Python's ``warnings``."""
 
 
-def _warn(lines):
+def _warn(lines, stacklevel=3):
+    """Each line as a CabinWarning, pointing at the caller of play or sweep (`stacklevel`
+    counts from here: 2 is play or sweep, 3 their caller; 4 through `_call`)."""
     for line in lines:
         text = line[len("warning: "):] if line.startswith("warning: ") else line
-        warnings.warn(text, CabinWarning, stacklevel=4)
+        warnings.warn(text, CabinWarning, stacklevel=stacklevel)
 
 
 def _call(f, *args):
@@ -45,7 +47,7 @@ def _call(f, *args):
         return f(*args)
     except ValueError as e:
         if len(e.args) == 2 and isinstance(e.args[1], list):
-            _warn(e.args[1])
+            _warn(e.args[1], stacklevel=4)
             raise ValueError(e.args[0]) from None
         raise
 

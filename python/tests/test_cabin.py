@@ -234,12 +234,19 @@ def test_keys_lists_only_sections_it_has():
         cabin.keys("procedures")
 
 
+def test_a_warning_points_at_the_callers_line():
+    with pytest.warns(cabin.CabinWarning) as got:
+        cabin.play(cycle="lap", set={"control.mode": "auto", "hvac.fan_kg_s": 0.1})
+    assert got[0].filename == __file__, got[0].filename
+
+
 def test_warnings_come_before_an_error():
     # A run that warns and then fails said only the error (review33 #3).
     sealed = {"control.mode": "auto", "hvac.fan_kg_s": 0.1, "hvac.recirc": True,
               "hvac.recirc_fraction": 1, "occupants.count": 9, "occupants.co2_g_s": 1,
               "cabin.volume_m3": 0.5, "ventilation.infiltration_min_kg_s": 0,
               "ventilation.leak_area_m2": 0}
-    with pytest.warns(cabin.CabinWarning, match="hvac.fan_kg_s"):
+    with pytest.warns(cabin.CabinWarning, match="hvac.fan_kg_s") as got:
         with pytest.raises(ValueError, match="cabin CO₂ at"):
             cabin.play(cycle="park:60", set=sealed)
+    assert got[0].filename == __file__, got[0].filename
