@@ -66,8 +66,8 @@ pub fn split(record: &str) -> Option<Vec<String>> {
 
 /// Whether `text` leaves a quoted field open (an odd count of quotes: a doubled quote counts
 /// two, an enclosing pair two).
-fn open_quote(text: &str) -> bool {
-    text.bytes().filter(|&b| b == b'"').count() % 2 == 1
+fn open_quote(text: &[u8]) -> bool {
+    text.iter().filter(|&&b| b == b'"').count() % 2 == 1
 }
 
 /// One record as read: its text without the final line end, the line it starts on (from 1),
@@ -97,55 +97,53 @@ impl<R: BufRead> Iterator for Records<R> {
     type Item = std::io::Result<Record>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        let mut text = String::new();
+        // Bytes first, text after: a row cut off by a kill may end inside a multibyte
+        // character, and is then partial, not "not UTF-8".
+        let mut raw = Vec::new();
         let start = self.line + 1;
-        let mut bytes = 0;
         loop {
-            let k = match self.r.read_line(&mut text) {
+            let k = match self.r.read_until(b'\n', &mut raw) {
                 Ok(k) => k,
-                // Named by its line (it said "stream did not contain valid UTF-8").
-                Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
-                    return Some(Err(std::io::Error::new(
-                        e.kind(),
-                        format!(
-                            "line {}: not UTF-8 text (a UTF-16 or Latin-1 file? save it as UTF-8)",
-                            self.line + 1
-                        ),
-                    )));
-                }
                 Err(e) => return Some(Err(e)),
             };
-            if k == 0 {
-                // The end: nothing more, or a record without its line end.
-                // (A quote left open to the end.)
-                return (bytes > 0).then_some(Ok(Record {
-                    text,
-                    line: start,
-                    bytes,
-                    whole: false,
-                }));
+            if k == 0 || !raw.ends_with(b"\n") {
+                // The end: nothing more, a record without its line end, or a quote left open
+                // to the end. Its text is kept as far as it is text.
+                if k > 0 {
+                    self.line += 1;
+                }
+                return (!raw.is_empty()).then(|| {
+                    Ok(Record {
+                        text: String::from_utf8_lossy(&raw).into_owned(),
+                        line: start,
+                        bytes: raw.len(),
+                        whole: false,
+                    })
+                });
             }
-            bytes += k;
             self.line += 1;
-            if !text.ends_with('\n') {
-                return Some(Ok(Record {
-                    text,
-                    line: start,
-                    bytes,
-                    whole: false,
-                }));
-            }
-            if !open_quote(&text) {
-                let end = text.trim_end_matches('\n').trim_end_matches('\r').len();
-                text.truncate(end);
-                return Some(Ok(Record {
-                    text,
-                    line: start,
-                    bytes,
-                    whole: true,
-                }));
+            if !open_quote(&raw) {
+                break;
             }
         }
+        let bytes = raw.len();
+        let Ok(mut text) = String::from_utf8(raw) else {
+            // Named by its line (it said "stream did not contain valid UTF-8").
+            return Some(Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!(
+                    "line {start}: not UTF-8 text (a UTF-16 or Latin-1 file? save it as UTF-8)"
+                ),
+            )));
+        };
+        let end = text.trim_end_matches('\n').trim_end_matches('\r').len();
+        text.truncate(end);
+        Some(Ok(Record {
+            text,
+            line: start,
+            bytes,
+            whole: true,
+        }))
     }
 }
 
@@ -202,5 +200,20 @@ mod tests {
         let r: Vec<_> = Records::new(bytes).collect();
         let e = r[2].as_ref().unwrap_err().to_string();
         assert!(e.starts_with("line 3: not UTF-8 text"), "{e}");
+    }
+
+    /// A kill mid-write may cut a row inside a multibyte character: that row is partial (to
+    /// be cut off and redone), not an error (review33 #10).
+    #[test]
+    fn a_row_cut_inside_a_character_is_partial() {
+        let row = "1,caf\u{e9}.csv\n";
+        let cut = &row.as_bytes()[..row.find('\u{e9}').unwrap() + 1]; // the é's first byte
+        let bytes = [b"h1,h2\n".as_slice(), cut].concat();
+        let r: Vec<_> = Records::new(bytes.as_slice()).collect();
+        assert_eq!(r.len(), 2);
+        let last = r[1].as_ref().unwrap();
+        assert!(!last.whole);
+        assert_eq!(last.bytes, cut.len());
+        assert_eq!(last.line, 2);
     }
 }
