@@ -130,11 +130,24 @@ pub fn row_id(fields: &[String]) -> Option<RowId> {
     })
 }
 
-/// A record's fields with the identity, when it has the header's `cols` columns.
-fn whole_row(text: &str, cols: usize) -> Option<RowId> {
-    rfc4180::split(text)
-        .filter(|f| f.len() == cols)
-        .and_then(|f| row_id(&f))
+/// A record's identity, when it has the header's `cols` columns; else what is wrong with it,
+/// naming the field (for `path:line: not a whole sweep row (…)`).
+fn whole_row(text: &str, cols: usize) -> Result<RowId, String> {
+    let bad = |why: String| format!("not a whole sweep row ({why})");
+    let f = rfc4180::split(text).ok_or_else(|| bad("its quoting is not RFC 4180's".into()))?;
+    if f.len() != cols {
+        return Err(bad(format!("{} fields; the header has {cols}", f.len())));
+    }
+    row_id(&f).ok_or_else(|| {
+        let (run, runs, shard) = (&f[0], &f[cols - 2], &f[cols - 1]);
+        bad(if run.parse::<usize>().is_err() {
+            format!("field `run` is {run:?}, not a run number")
+        } else if runs.parse::<usize>().is_err() {
+            format!("field `runs` is {runs:?}, not a count of runs")
+        } else {
+            format!("field `shard` is {shard:?}, not I/N")
+        })
+    })
 }
 
 /// The first field of a row, past its run, cycle and climate, that reads as a number but is
@@ -215,8 +228,7 @@ pub fn resume(p: &Path, grid: &str, runs: usize, shard: Shard) -> Result<Resume,
             })?;
             out.header = Some(text.to_string());
         } else {
-            let id = whole_row(text, cols)
-                .ok_or_else(|| format!("--out {shown}:{n}: not a whole sweep row"))?;
+            let id = whole_row(text, cols).map_err(|e| format!("--out {shown}:{n}: {e}"))?;
             if let Some(bad) = out.header.as_deref().and_then(|h| not_finite(text, h)) {
                 return Err(not_finite_error(&format!("--out {shown}:{n}"), bad));
             }
@@ -349,8 +361,7 @@ impl<'a> Merging<'a> {
                 return Err(partial());
             }
             let (at, l) = (rec.line, rec.text);
-            let id = whole_row(&l, cols)
-                .ok_or_else(|| format!("{shown}:{at}: not a whole sweep row"))?;
+            let id = whole_row(&l, cols).map_err(|e| format!("{shown}:{at}: {e}"))?;
             if let Some(bad) = not_finite(&l, &h) {
                 return Err(not_finite_error(&format!("{shown}:{at}"), bad));
             }
@@ -471,6 +482,13 @@ mod tests {
             }
         );
         assert!(row_id(&f("12,udds,abc,40")).is_none());
+        // What is wrong is named (userpass12 #9).
+        let e = |s: &str| whole_row(s, 8).unwrap_err();
+        assert!(e("12,udds,abc,40").contains("4 fields; the header has 8"));
+        assert!(e("x,udds,,1.5,x,abc,40,3/7").contains("field `run` is \"x\""));
+        assert!(e("12,udds,,1.5,x,abc,4o,3/7").contains("field `runs` is \"4o\""));
+        assert!(e("12,udds,,1.5,x,abc,40,3-7").contains("field `shard` is \"3-7\""));
+        assert!(e("12,\"udds,,1.5,x,abc,40,3/7").contains("quoting is not RFC"));
         // A quoted cycle name with commas, quotes and a line end is one field.
         let id = row_id(&f("5,\"a,\"\"b\"\"\nc.csv\",,abc,40,0/1")).unwrap();
         assert_eq!((id.run, id.grid.as_str(), id.runs), (5, "abc", 40));
