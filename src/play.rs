@@ -40,6 +40,13 @@ pub fn replay_plan(
     }
     let name = path.display();
     let h = script.session.clone().unwrap_or_default();
+    let session_configs: Vec<PathBuf> = h.config.iter().map(PathBuf::from).collect();
+    crate::run::check_session_layer(
+        &session_configs,
+        h.climate.as_deref(),
+        &h.set,
+        &format!("{name}: [session]"),
+    )?;
     let n = script.runs.len();
     let mut plan = Vec::new();
     for (i, r) in script.runs.iter().enumerate() {
@@ -55,7 +62,7 @@ pub fn replay_plan(
         }
         let mut o = opts.clone();
         o.cycle = recorded.clone();
-        o.configs = h.config.iter().map(PathBuf::from).collect();
+        o.configs = session_configs.clone();
         o.configs.extend(opts.configs.iter().cloned());
         o.climate = opts.climate.clone().or_else(|| h.climate.clone());
         o.sets = h.set.clone();
@@ -87,10 +94,15 @@ pub fn replay_plan(
         }
         plan.push(PlannedRun { heading, opts: o });
     }
-    if let (Some(id), Some(first)) = (&h.config_id, plan.first()) {
-        let o = &first.opts;
-        let now =
-            crate::script::config_id(&build_config_in(&o.configs, o.climate.as_deref(), &o.sets)?);
+    // Every run is built of the same layers (only its cycle differs): checked once here, so a
+    // bad flag is said before any run's heading is.
+    let Some(first) = plan.first() else {
+        return Ok(plan);
+    };
+    let o = &first.opts;
+    let cfg = build_config_in(&o.configs, o.climate.as_deref(), &o.sets)?;
+    if let Some(id) = &h.config_id {
+        let now = crate::script::config_id(&cfg);
         if now != *id {
             crate::output::stdio::warn(&format!(
                 "warning: {name}: the configuration is not the session's (config_id {now}, \

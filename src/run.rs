@@ -160,32 +160,82 @@ fn build_layered(
     climate: Option<&str>,
     sets: &[String],
 ) -> Result<Config, String> {
-    match climate {
-        None => build_config(files, sets),
-        Some(name) => {
-            let preset = climate_sets(files, sets, name)?;
-            let mut b = ConfigBuilder::new();
-            for f in files {
-                b.file(f)?;
-            }
-            // Each preset key named by its [climates.NAME] (and file and line) in messages,
-            // not as a --set the user never typed.
-            for s in &preset {
-                let key = s.split_once('=').map_or(s.as_str(), |(k, _)| k.trim());
-                let origin = b.preset_origin(name, key);
-                b.set_from(s, &origin)?;
-            }
-            for s in sets {
-                b.set(s)?;
-            }
-            b.build()
+    build_named(files, climate, sets, None)
+}
+
+/// [`build_layered`], its climate and sets named in messages by `origin` when given (a
+/// recorded session's `[session]`) instead of as the `--climate` and `--set`s the user typed.
+fn build_named(
+    files: &[PathBuf],
+    climate: Option<&str>,
+    sets: &[String],
+    origin: Option<&str>,
+) -> Result<Config, String> {
+    let Some(name) = climate else {
+        let Some(origin) = origin else {
+            return build_config(files, sets);
+        };
+        let mut b = ConfigBuilder::new();
+        for f in files {
+            b.file(f).map_err(|e| format!("{origin} config: {e}"))?;
         }
+        for s in sets {
+            b.set_from(s, &format!("{origin} set"))?;
+        }
+        return b.build();
+    };
+    let label = match origin {
+        Some(o) => format!("{o} climate = {name:?}"),
+        None => format!("--climate {name}"),
+    };
+    let preset = climate_sets_labelled(files, sets, name, &label)?;
+    let mut b = ConfigBuilder::new();
+    for f in files {
+        b.file(f)?;
     }
+    // Each preset key named by its [climates.NAME] (and file and line) in messages,
+    // not as a --set the user never typed.
+    for s in &preset {
+        let key = s.split_once('=').map_or(s.as_str(), |(k, _)| k.trim());
+        let origin = b.preset_origin(name, key);
+        b.set_from(s, &origin)?;
+    }
+    for s in sets {
+        match origin {
+            Some(o) => b.set_from(s, &format!("{o} set"))?,
+            None => b.set(s)?,
+        };
+    }
+    b.build()
+}
+
+/// A recorded session's own layer (its `config` files, `climate` and `set`s) checked before
+/// the command line's flags are added to it: a bad value there is named by `origin` (the
+/// script's `[session]`), not as a `--set` the user never typed (userpass12 #9).
+pub fn check_session_layer(
+    files: &[PathBuf],
+    climate: Option<&str>,
+    sets: &[String],
+    origin: &str,
+) -> Result<(), String> {
+    // The sets without the climate first, as the preset's lookup reads them.
+    build_named(files, None, sets, Some(origin))?;
+    build_named(files, climate, sets, Some(origin)).map(|_| ())
 }
 
 /// The `KEY=VALUE`s of climate preset `name` from `[climates]`: the shipped ones and any a
 /// config file (or a `--set climates.NAME.KEY=…`) adds.
 pub fn climate_sets(files: &[PathBuf], sets: &[String], name: &str) -> Result<Vec<String>, String> {
+    climate_sets_labelled(files, sets, name, &format!("--climate {name}"))
+}
+
+/// [`climate_sets`], an unknown `name` named in the message by `label`.
+fn climate_sets_labelled(
+    files: &[PathBuf],
+    sets: &[String],
+    name: &str,
+    label: &str,
+) -> Result<Vec<String>, String> {
     let cfg = build_config(files, sets)?;
     let Some(preset) = cfg.climates.get(name) else {
         let known: Vec<&str> = cfg.climates.keys().map(String::as_str).collect();
@@ -193,7 +243,7 @@ pub fn climate_sets(files: &[PathBuf], sets: &[String], name: &str) -> Result<Ve
             .map(|n| format!("did you mean `{n}`? "))
             .unwrap_or_default();
         return Err(format!(
-            "--climate {name}: unknown climate; {near}presets in [climates]: {} (`cabin keys \
+            "{label}: unknown climate; {near}presets in [climates]: {} (`cabin keys \
              climates` lists them; add your own as [climates.NAME] in a config file)",
             known.join(", ")
         ));

@@ -457,3 +457,59 @@ fn a_stopped_run_s_summary_does_not_depend_on_its_trace() {
     assert!((col("distance_m") - a["distance_m"].as_f64().unwrap()).abs() < 0.006);
     let _ = fs::remove_dir_all(&d);
 }
+
+/// A recorded session's own bad value is named where it was written, the script's
+/// `[session]`, not as a `--set` the user never typed; a bad flag of the command line is named
+/// as the flag, before any run's heading (userpass12 #9).
+#[test]
+fn a_session_s_bad_setting_is_named_by_the_script() {
+    let d = tmp("session-setting");
+    let write = |session: &str| {
+        fs::write(
+            d.join("rec.toml"),
+            format!(
+                "[session]\n{session}\n\n[[run]]\ncycle = \"udds\"\nbegan = \"start\"\nuntil_s = 30.5\n"
+            ),
+        )
+        .unwrap();
+    };
+    let rec = |session: &str| {
+        write(session);
+        let o = cabin(&d, &["play", "--script", "rec.toml", "-q"]);
+        assert_eq!(o.status.code(), Some(2), "{session}");
+        no_panic(&o);
+        stderr(&o)
+    };
+    let e = rec("set = [\"sim.dt_s=-1\"]");
+    assert!(
+        e.contains("rec.toml: [session] set: sim.dt_s = -1 is out of range")
+            && !e.contains("--set"),
+        "{e}"
+    );
+    let e = rec("set = [\"sim.bogus=1\"]");
+    assert!(
+        e.contains("rec.toml: [session] set: unknown key `sim.bogus`"),
+        "{e}"
+    );
+    let e = rec("climate = \"mars\"");
+    assert!(
+        e.contains("rec.toml: [session] climate = \"mars\": unknown climate")
+            && !e.contains("--climate"),
+        "{e}"
+    );
+    let e = rec("config = [\"missing.toml\"]");
+    assert!(
+        e.contains("rec.toml: [session] config: missing.toml"),
+        "{e}"
+    );
+    write("");
+    let o = cabin(
+        &d,
+        &["play", "--script", "rec.toml", "--set", "sim.dt_s=-1"],
+    );
+    let e = stderr(&o);
+    assert!(
+        e.starts_with("error: --set sim.dt_s=-1: sim.dt_s = -1 is out of range"),
+        "{e}"
+    );
+}
