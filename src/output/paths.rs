@@ -21,6 +21,20 @@ fn identity(p: &Path) -> Option<PathBuf> {
     Some(dir.canonicalize().ok()?.join(p.file_name()?))
 }
 
+/// Whether `a` and `b` are one file on disk under two names (a hard link, a bind mount): the
+/// canonical paths differ, the device and inode do not. Unix only; elsewhere the paths decide.
+fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return x.dev() == y.dev() && x.ino() == y.ino();
+        }
+    }
+    let _ = (a, b);
+    false
+}
+
 /// Whether `p` is a device or a pipe (`/dev/null`, `/dev/stdout`): shared by any number of
 /// outputs, never an input to protect.
 fn special(p: &Path) -> bool {
@@ -58,13 +72,13 @@ pub fn check(inputs: &[Named], outputs: &[Named]) -> Result<(), String> {
             continue;
         }
         for &(iflag, ip) in inputs {
-            if identity(ip).is_some_and(|i| i == id) {
+            if identity(ip).is_some_and(|i| i == id) || same_file(ip, p) {
                 return Err(format!(
                     "{flag} {shown} is the {iflag} file: refusing to overwrite an input"
                 ));
             }
         }
-        if let Some((oflag, op, _)) = seen.iter().find(|(_, _, o)| *o == id) {
+        if let Some((oflag, op, _)) = seen.iter().find(|(_, op, o)| *o == id || same_file(op, p)) {
             return Err(format!(
                 "{flag} {shown} and {oflag} {} are the same file: give each output its own",
                 op.display()
@@ -181,6 +195,17 @@ mod tests {
             &[("--out", &out), ("--summary", &d.join("s.json"))],
         )
         .unwrap();
+        // A hard link is the same file under another name (userpass15 #6).
+        let hard = d.join("hard.csv");
+        if std::fs::hard_link(&cyc, &hard).is_ok() {
+            let e = check(&[("--cycle", &cyc)], &[("--out", &hard)]).unwrap_err();
+            assert!(e.contains("refusing to overwrite an input"), "{e}");
+            std::fs::write(&out, "y").unwrap();
+            let twin = d.join("twin.csv");
+            std::fs::hard_link(&out, &twin).unwrap();
+            let e = check(&[], &[("--out", &out), ("--summary", &twin)]).unwrap_err();
+            assert!(e.contains("same file"), "{e}");
+        }
         // Devices are shared freely.
         let null = Path::new("/dev/null");
         if null.exists() {
