@@ -101,6 +101,9 @@ pub fn replay_plan(
     };
     let o = &first.opts;
     let cfg = build_config_in(&o.configs, o.climate.as_deref(), &o.sets)?;
+    if n > 1 {
+        check_numbered(&plan, &cfg, path)?;
+    }
     if let Some(id) = &h.config_id {
         let now = crate::script::config_id(&cfg);
         if now != *id {
@@ -112,6 +115,54 @@ pub fn replay_plan(
         }
     }
     Ok(plan)
+}
+
+/// Every run's outputs (numbered from the second: `t-2.csv`) against every run's inputs, the
+/// script and each other, before the first run opens any: a numbered name may be an input
+/// (userpass15 #1: run 1 was written, then run 2 refused its `t-2.csv`, the cycle file).
+fn check_numbered(
+    plan: &[PlannedRun],
+    cfg: &crate::config::Config,
+    script: &Path,
+) -> Result<(), String> {
+    let mut read = Vec::new();
+    for r in plan {
+        read.extend(crate::run::read_files(
+            cfg,
+            &r.opts.cycle,
+            &r.opts.cycles_dir,
+        ));
+    }
+    let configs = plan.first().map_or(&[][..], |r| &r.opts.configs[..]);
+    let mut inputs = crate::run::inputs(configs, &read);
+    inputs.push(("--script", script));
+    let saves: Vec<Option<PathBuf>> = plan
+        .iter()
+        .map(|r| {
+            r.opts
+                .rerun
+                .as_deref()
+                .and_then(|m| m.strip_prefix("save="))
+                .map(PathBuf::from)
+        })
+        .collect();
+    // Each named by its run: `--out (run 2's)` when the user typed --out t.csv.
+    let labels: Vec<[String; 3]> = (1..=plan.len())
+        .map(|i| ["--out", "--summary", "--rerun save"].map(|f| format!("{f} (run {i}'s)")))
+        .collect();
+    let mut outputs: Vec<(&str, &Path)> = Vec::new();
+    for ((r, save), l) in plan.iter().zip(&saves).zip(&labels) {
+        if let Some(p) = &r.opts.out {
+            outputs.push((&l[0], p));
+        }
+        if let Some(p) = &r.opts.summary {
+            outputs.push((&l[1], p));
+        }
+        if let Some(p) = save {
+            outputs.push((&l[2], p));
+        }
+    }
+    crate::output::paths::check(&inputs, &outputs)
 }
 
 /// Run a playback. `stop` ends it early (Ctrl-C): outputs written so far are flushed and the

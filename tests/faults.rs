@@ -513,3 +513,31 @@ fn a_session_s_bad_setting_is_named_by_the_script() {
         "{e}"
     );
 }
+
+/// A replayed session's numbered outputs are checked, every run's, before the first run
+/// writes anything: run 2's `t-2.csv` may be the cycle file (userpass15 #1: run 1's trace was
+/// written, then run 2 refused).
+#[test]
+fn a_replay_s_numbered_output_is_checked_before_any_run() {
+    let d = tmp("replay-numbered");
+    fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/cycles/sc03.csv"),
+        d.join("t-2.csv"),
+    )
+    .unwrap();
+    let before = fs::read(d.join("t-2.csv")).unwrap();
+    let run = "[[run]]\ncycle = \"./t-2.csv\"\nbegan = \"start\"\nuntil_s = 20\n\n";
+    fs::write(d.join("s.toml"), format!("[session]\n\n{run}{run}")).unwrap();
+    let o = cabin(&d, &["play", "--script", "s.toml", "--out", "t.csv", "-q"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--out (run 2's) t-2.csv is the --cycle file: refusing to overwrite an input"),
+        "{e}"
+    );
+    assert!(
+        !d.join("t.csv").exists(),
+        "run 1 wrote its trace before the refusal"
+    );
+    assert_eq!(fs::read(d.join("t-2.csv")).unwrap(), before);
+}

@@ -365,6 +365,37 @@ fn a_single_run_session_names_its_trace() {
     );
 }
 
+/// A later run's numbered trace is checked against the session's inputs: with the cycle
+/// file named `live-2.csv` and `--out live.csv`, a restart runs on without a trace and says
+/// why, and the cycle is left as it was (userpass15 #1: it was overwritten).
+#[test]
+fn a_numbered_trace_never_overwrites_the_cycle_file() {
+    let dir = tmp("tui-numbered-input");
+    let cyc = dir.join("live-2.csv");
+    std::fs::copy("cycles/sc03.csv", &cyc).unwrap();
+    let before = std::fs::read(&cyc).unwrap();
+    let spec = cyc.display().to_string();
+    let c = cycle::load(&spec, Path::new("cycles")).unwrap();
+    let mut a = App::new(crate::common::tui_config(), c, Path::new("cycles")).unwrap();
+    a.set_session(&spec, Default::default());
+    a.stream_csv(&dir.join("live.csv"), 1.0).unwrap();
+    for _ in 0..20 {
+        a.step_once();
+    }
+    a.handle(Action::Restart);
+    assert!(
+        a.status
+            .contains("live-2.csv is the --cycle file: refusing to overwrite an input"),
+        "{}",
+        a.status
+    );
+    for _ in 0..20 {
+        a.step_once();
+    }
+    a.close().unwrap();
+    assert_eq!(std::fs::read(&cyc).unwrap(), before);
+}
+
 /// A restart and a new cycle keep every run's trace: the first run's rows stay in the
 /// `--out` file (whole, flushed, the same rows `play` gives up to where it was left), each
 /// later run goes to a numbered file beside it (`live-2.csv`, `live-3.csv`), the same bytes

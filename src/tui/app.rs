@@ -253,6 +253,36 @@ impl App {
         plan
     }
 
+    /// The outputs of a run after the first (its numbered trace `t-2.csv`, its mirror's
+    /// recording) against the session's inputs (its config files; the cycle's, weather and
+    /// track files) and its `--record`: a numbered name may be one of them (userpass15 #1:
+    /// `--cycle ./t-2.csv --out t.csv` and a restart wrote run 2's trace over the cycle).
+    fn check_outputs(&self, plan: &run::Plan) -> Result<(), String> {
+        let configs: Vec<PathBuf> = self
+            .session
+            .iter()
+            .flat_map(|s| s.config.iter().map(PathBuf::from))
+            .collect();
+        let read = run::read_files(&self.base_cfg, &self.cycle_spec, &self.cycles_dir);
+        let inputs = run::inputs(&configs, &read);
+        let save = match plan.rerun.mode.parse::<crate::mirror::Mode>() {
+            Ok(crate::mirror::Mode::Save(p)) => Some(p),
+            _ => None,
+        };
+        let labels = ["--out", "--rerun save"].map(|f| format!("{f} (run {}'s)", self.run));
+        let mut outputs: Vec<(&str, &Path)> = Vec::new();
+        if let Some(p) = &plan.out {
+            outputs.push((&labels[0], p));
+        }
+        if let Some(p) = &save {
+            outputs.push((&labels[1], p));
+        }
+        if let Some(p) = &self.record_path {
+            outputs.push(("--record", p));
+        }
+        crate::output::paths::check(&inputs, &outputs)
+    }
+
     /// Start the session's first run over with its outputs (before any step: `--out` and
     /// `--rerun` are given after [`new`](Self::new)).
     fn reopen_first(&mut self) -> Result<(), String> {
@@ -857,7 +887,11 @@ impl App {
         self.run_error = None;
         // The outputs of the new run; when one cannot be opened, the run goes on without
         // them and the status says why.
-        let (live, opened) = match run::Run::start(self.plan(cycle.clone(), true)) {
+        let plan = self.plan(cycle.clone(), true);
+        let (live, opened) = match self
+            .check_outputs(&plan)
+            .and_then(|()| run::Run::start(plan))
+        {
             Ok(r) => (r, Ok(())),
             Err(e) => match run::Run::start(self.plan(cycle, false)) {
                 Ok(r) => (r, Err(e)),
