@@ -643,7 +643,11 @@ impl<'o> Run<'o> {
             None => None,
         };
         let csv = match &plan.out {
-            Some(p) => Some(CsvPipe::create("--out", p)?),
+            Some(p) => Some(CsvPipe::create(
+                "--out",
+                p,
+                crate::output::csv::time_decimals(plan.rate_hz, dt),
+            )?),
             None => None,
         };
         let mut mirror = Mirror::open(&plan.rerun, &engine)?;

@@ -62,6 +62,20 @@ pub const COLUMNS: [(&str, usize); 53] = [
     ("t_sunlit_c", 4),
 ];
 
+/// The decimals of `time_s` for rows every `1/rate_hz` s of a run stepped at `dt_s`: the
+/// column's 2 while both are at least 0.01 s, else as many as tell the rows (and the run's
+/// last step) apart — 3 at the shortest step, 0.001 s (userpass15 #2: at 1000 Hz ten rows
+/// shared each time).
+pub fn time_decimals(rate_hz: f64, dt_s: f64) -> usize {
+    let finest_s = (1.0 / rate_hz).min(dt_s);
+    let needed = (-finest_s.log10() - 1e-9).ceil();
+    if needed.is_finite() {
+        (needed.max(0.0) as usize).clamp(COLUMNS[0].1, 9)
+    } else {
+        COLUMNS[0].1
+    }
+}
+
 /// One row's numbers, in [`COLUMNS`]' order.
 pub type Row = [f64; COLUMNS.len()];
 
@@ -266,6 +280,8 @@ pub struct CsvWriter<W: Sink> {
     /// Each column's last value and its text: a value unchanged since the last row (the
     /// ambient, the set-point, the fan, the switches …) is copied, not formatted again.
     last: Box<[Formatted; COLUMNS.len()]>,
+    /// The decimals of `time_s` ([`time_decimals`]); the others are [`COLUMNS`]'.
+    time_decimals: usize,
     pub rows: u64,
 }
 
@@ -308,11 +324,20 @@ impl<W: Sink> CsvWriter<W> {
             rows_written: 0,
             failed: None,
             last,
+            time_decimals: COLUMNS[0].1,
             rows: 0,
         };
         c.batch.extend_from_slice(header.as_bytes());
         c.hand_over(0)?;
         Ok(c)
+    }
+
+    /// `time_s` with `d` decimals instead of the column's 2 ([`time_decimals`]).
+    pub fn with_time_decimals(mut self, d: usize) -> Self {
+        self.time_decimals = d;
+        let f = &mut self.last[0];
+        f.len = super::fmt::write_fixed(&mut f.text, f64::from_bits(f.bits), d);
+        self
     }
 
     /// Hand the batch (`rows` whole rows) to the writer; on a failure cut it back.
@@ -383,7 +408,14 @@ impl<W: Sink> CsvWriter<W> {
         let mut n = 0;
         // Each column formatted, or its last text when the value is the same. One loop
         // (not a formatter per column): the code stays in the instruction caches.
-        for ((f, &x), &(_, decimals)) in self.last.iter_mut().zip(v.iter()).zip(COLUMNS.iter()) {
+        for (k, ((f, &x), &(_, decimals))) in self
+            .last
+            .iter_mut()
+            .zip(v.iter())
+            .zip(COLUMNS.iter())
+            .enumerate()
+        {
+            let decimals = if k == 0 { self.time_decimals } else { decimals };
             let out: &mut [u8; MAX_LEN] = (&mut row[n..n + MAX_LEN]).try_into().unwrap();
             let bits = x.to_bits();
             if f.bits != bits {
@@ -518,6 +550,32 @@ mod tests {
 
     /// `take` moves to the first row after the instant, as counting up row by row does, and
     /// stays quick at rates far above the step's (a row per step at most).
+    /// Rows closer than 0.01 s get the decimals that tell them apart (userpass15 #2).
+    #[test]
+    fn time_has_the_decimals_the_rows_need() {
+        use super::time_decimals;
+        assert_eq!(time_decimals(1.0, 1.0), 2);
+        assert_eq!(time_decimals(3.0, 0.1), 2);
+        assert_eq!(time_decimals(100.0, 0.01), 2);
+        assert_eq!(time_decimals(1000.0, 0.001), 3);
+        assert_eq!(time_decimals(1.0, 0.002), 3);
+        assert_eq!(time_decimals(500.0, 0.002), 3);
+        let mut w = CsvWriter::new(Vec::new()).unwrap().with_time_decimals(3);
+        let mut s = crate::engine::Signals::default();
+        for k in 0..3 {
+            s.time_s = k as f64 * 0.001;
+            w.write(&s).unwrap();
+        }
+        w.flush().unwrap();
+        let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+        let times: Vec<&str> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap())
+            .collect();
+        assert_eq!(times, ["0.000", "0.001", "0.002"]);
+    }
+
     #[test]
     fn row_clock_skips_to_the_next_row() {
         let mut x = 0x2545_f491_4f6c_dd1d_u64;

@@ -55,8 +55,13 @@ pub struct CsvPipe<W: Sink + Send + 'static> {
 impl CsvPipe<std::fs::File> {
     /// Create (or truncate) `path`, write the header and start the trace's thread, naming
     /// `flag` and the file in errors.
-    pub fn create(flag: &str, path: &std::path::Path) -> Result<Self, String> {
-        let w = CsvWriter::create(flag, path)?;
+    /// `time_s` has `time_decimals` decimals ([`super::csv::time_decimals`]).
+    pub fn create(
+        flag: &str,
+        path: &std::path::Path,
+        time_decimals: usize,
+    ) -> Result<Self, String> {
+        let w = CsvWriter::create(flag, path)?.with_time_decimals(time_decimals);
         CsvPipe::new(w).map_err(|e| format!("{flag} {}: {e}", path.display()))
     }
 }
