@@ -1092,3 +1092,31 @@ fn cabin_cycles_lists_a_routes_elevation() {
     let line = table.lines().find(|l| l.starts_with("climb ")).unwrap();
     assert!(line.ends_with("(elevation +100 m, -0 m)"), "{line}");
 }
+
+/// A negative number given to a numeric flag is that flag's value, answered by its own
+/// check, not clap's "unexpected argument '-5'" (userpass15 #7).
+#[test]
+fn negative_flag_values_get_the_flag_s_message() {
+    let d = tmp("negative-flags");
+    let run = |args: &[&str], parts: &[&str]| fails_with(&cabin(&d, args), parts);
+    run(
+        &["compare", "--cycle", "lap", "--at", "-5"],
+        &["--at -5: times are seconds"],
+    );
+    run(
+        &["play", "--cycle", "lap", "--pace", "-1", "-q"],
+        &["--pace -1 must be"],
+    );
+    run(
+        &["play", "--cycle", "lap", "--rate", "-2", "-q"],
+        &["--rate -2 must be a positive"],
+    );
+    for args in [
+        &["play", "--cycle", "lap", "--repeat", "-1", "-q"][..],
+        &["sweep", "--cycle", "lap", "--jobs", "-2", "-q"],
+    ] {
+        run(args, &["is negative: give a whole number of at least 1"]);
+    }
+    // A flag's own value still may not be another flag.
+    run(&["play", "--cycle", "lap", "--rate", "-q"], &["--rate"]);
+}

@@ -229,7 +229,7 @@ fn the_flags_are_the_config_keys() {
     let e = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(2), "{e}");
     assert!(
-        e.contains("weather.start") && e.contains("no day 30"),
+        e.contains("for '--start") && e.contains("no day 30") && !e.contains("--set"),
         "{e}"
     );
     let bad = d.join("bad.epw");

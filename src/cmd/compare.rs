@@ -22,10 +22,10 @@ pub struct CompareArgs {
     #[arg(long = "variant", value_name = "NAME:KEY=VALUE,...")]
     variants: Vec<String>,
     /// Times for the cabin temperature and RH rows, s (default: quarter points).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     at: Vec<f64>,
     /// Drive the cycle this many times back to back.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::count, allow_negative_numbers = true)]
     repeat: usize,
     /// Write per-variant CSVs, summary.json, SVG and PNG figures and report.html here.
     #[arg(long)]

@@ -49,6 +49,19 @@ pub fn cycles_dir() -> PathBuf {
     PathBuf::from("cycles")
 }
 
+/// A count flag's value (`--repeat`, `--jobs`): a whole number; a negative one is said as
+/// such (clap took `-1` for a flag: "unexpected argument '-1'"; userpass15 #7). Zero passes,
+/// for the flag's own check to say what it needs.
+pub fn count(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) => Ok(n),
+        Err(_) if s.trim().parse::<i128>().is_ok() => {
+            Err("is negative: give a whole number of at least 1".into())
+        }
+        Err(_) => Err("not a whole number".into()),
+    }
+}
+
 /// Worker threads: `jobs`, or every core.
 pub fn threads(jobs: Option<usize>) -> usize {
     jobs.unwrap_or_else(|| {
@@ -107,8 +120,14 @@ pub struct WeatherArgs {
     #[arg(long, value_name = "FILE")]
     pub weather: Option<String>,
     /// Where the run starts in the file's year, local standard time (default 07-21T14:00).
-    #[arg(long, value_name = "MM-DDTHH:MM")]
+    #[arg(long, value_name = "MM-DDTHH:MM", value_parser = start_time)]
     pub start: Option<String>,
+}
+
+/// `--start`'s text, checked as the start time it names: its error names `--start`, not the
+/// `--set weather.start=` it becomes (userpass15 #10).
+fn start_time(s: &str) -> Result<String, String> {
+    crate::weather::Start::parse(s).map(|_| s.to_string())
 }
 
 impl WeatherArgs {

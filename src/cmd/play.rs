@@ -31,13 +31,13 @@ pub struct PlayArgs {
     #[arg(long)]
     summary: Option<PathBuf>,
     /// CSV rows per simulated second (default 1, or a recording's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     rate: Option<f64>,
     /// Drive the cycle this many times back to back.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::count, allow_negative_numbers = true)]
     repeat: usize,
     /// Pace the run: simulated seconds per wall second (1 = real time).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pace: Option<f64>,
     /// No progress bar and no table.
     #[arg(long, short)]

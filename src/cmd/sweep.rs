@@ -40,7 +40,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     cfg: ConfigArgs,
     /// Worker threads (default: every core).
-    #[arg(long)]
+    #[arg(long, value_parser = super::count, allow_negative_numbers = true)]
     jobs: Option<usize>,
     /// The CSV of runs (default: standard output), or `x.parquet`: Parquet, written when
     /// the sweep is complete from its CSV journal `x.parquet.csv`. Rows are appended as
@@ -135,11 +135,13 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, Fail> {
 fn merge(files: &[PathBuf], to: &std::path::Path) -> Result<ExitCode, Fail> {
     let m = sweep_parquet::merge(files, to)?;
     warn(&format!(
-        "merged {} runs of grid {} ({} shards, {} files) into {}",
+        "merged {} runs of grid {} ({} shard{}, {} file{}) into {}",
         m.rows,
         m.grid,
         m.shards,
+        if m.shards == 1 { "" } else { "s" },
         m.files,
+        if m.files == 1 { "" } else { "s" },
         to.display()
     ));
     Ok(ExitCode::SUCCESS)

@@ -18,7 +18,7 @@ pub struct TuiArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// CSV rows per simulated second.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     rate: f64,
     /// Mirror to Rerun: save[=FILE.rrd], serve[=ADDR], connect[=URL], spawn or off.
     #[arg(long, value_name = "MODE")]

@@ -11,7 +11,7 @@ pub struct ValidateArgs {
     #[arg(long)]
     only: Option<String>,
     /// Worker threads for the many-run cases (default: every core).
-    #[arg(long)]
+    #[arg(long, value_parser = super::count, allow_negative_numbers = true)]
     jobs: Option<usize>,
     /// One line per check, the published figure beside the model's (about 135 columns;
     /// the default fits 80, the published figure under each row).
