@@ -278,6 +278,19 @@ fn parse_plain(text: &str) -> Option<Vec<Event>> {
     Some(events)
 }
 
+/// The first list of blocks (`at`, `run`, `run.at`) written as a single table (`[at]`).
+fn single_brackets(text: &str) -> Option<&'static str> {
+    text.lines().find_map(|l| {
+        let l = l.trim();
+        ["at", "run", "run.at"].into_iter().find(|t| {
+            l.strip_prefix('[')
+                .and_then(|r| r.strip_suffix(']'))
+                .map(str::trim)
+                == Some(t)
+        })
+    })
+}
+
 impl Script {
     pub fn parse(file: &str, text: &str) -> Result<Script, String> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -290,7 +303,17 @@ impl Script {
     /// [`Script::parse`] through a TOML document of the whole file: every form TOML allows,
     /// a recorded session's `[session]` and `[[run]]`s, and the messages for what is wrong.
     fn parse_document(file: &str, text: &str) -> Result<Script, String> {
-        let f: ScriptFile = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
+        let f: ScriptFile = toml::from_str(text).map_err(|e| {
+            let msg = toml_error(file, text, &e);
+            // `[at]` (one table) for `[[at]]` (a block of the list): serde's "invalid type:
+            // map, expected a sequence" does not say so (userpass15 #8).
+            match single_brackets(text) {
+                Some(t) if e.message().contains("expected a sequence") => format!(
+                    "{msg}: `[{t}]` is a single table; the blocks of a list take two brackets, `[[{t}]]`"
+                ),
+                _ => msg,
+            }
+        })?;
         let lines = Lines::new(text);
         let key_lines = KeyLines::new(text);
         if f.run.is_empty() {
@@ -594,6 +617,18 @@ mod tests {
             2 => Just(String::new()),
             1 => Just("# note".to_string()),
         ]
+    }
+
+    /// `[at]` for `[[at]]` is said as such (userpass15 #8).
+    #[test]
+    fn single_brackets_are_named() {
+        let e = Script::parse("s.toml", "[at]\ntime_s = 10\nhvac.ac = false\n").unwrap_err();
+        assert!(
+            e.contains("`[at]` is a single table") && e.contains("`[[at]]`"),
+            "{e}"
+        );
+        assert_eq!(single_brackets("[[at]]\n[ run ]\n"), Some("run"));
+        assert_eq!(single_brackets("[[at]]\n[[run.at]]\n"), None);
     }
 
     proptest! {
