@@ -19,8 +19,8 @@ pub fn parse_grid(spec: &str) -> Result<(String, Vec<String>), String> {
     let (k, v) = spec
         .split_once('=')
         .ok_or_else(|| format!("--grid {spec}: expected KEY=V1,V2,..."))?;
-    let values: Vec<String> = v
-        .split(',')
+    let values: Vec<String> = top_level(v)
+        .into_iter()
         .map(|s| s.trim().to_string())
         .filter(|s| !s.is_empty())
         .collect();
@@ -45,6 +45,27 @@ pub fn parse_grid(spec: &str) -> Result<(String, Vec<String>), String> {
         }
     }
     Ok((k.trim().to_string(), values))
+}
+
+/// `v` split at its commas outside brackets and quotes: a list-valued key's values stay whole
+/// (`vehicle.gear_ratios=[4,2,1],[3,2,1]` is two values, as `compare` reads a list; it was
+/// six, refused as "the value 2 is given twice"; userpass15 #4).
+fn top_level(v: &str) -> Vec<&str> {
+    let (mut out, mut depth, mut quoted, mut start) = (Vec::new(), 0i32, false, 0);
+    for (i, c) in v.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            '[' if !quoted => depth += 1,
+            ']' if !quoted => depth -= 1,
+            ',' if !quoted && depth <= 0 => {
+                out.push(&v[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    out.push(&v[start..]);
+    out
 }
 
 /// The weather's grid dimensions from the sweep's flags: `weather.file` (the files), then

@@ -115,6 +115,17 @@ mod tests {
         assert_eq!(j[15].cycle, "us06");
         assert_eq!((j[0].run, j[15].run), (1, 16));
         assert!(parse_grid("novalues=").is_err());
+        // A list is one value (userpass15 #4); a quoted comma stays in its value.
+        let (k, v) = parse_grid("vehicle.gear_ratios=[4,2,1], [3,2,1]").unwrap();
+        assert_eq!(
+            (k.as_str(), v),
+            (
+                "vehicle.gear_ratios",
+                vec!["[4,2,1]".to_string(), "[3,2,1]".into()]
+            )
+        );
+        let (_, v) = parse_grid("weather.file=\"a,b.epw\",c.epw").unwrap();
+        assert_eq!(v, vec!["\"a,b.epw\"".to_string(), "c.epw".into()]);
     }
 
     #[test]
