@@ -181,6 +181,16 @@ impl Instance {
     /// Start the run on the parameters, then apply the inputs the importer set so far.
     fn start(&mut self) -> Result<(), String> {
         let cfg = self.build_config()?;
+        // The importer drives the car: a track's turns would not be followed (userpass16 #3:
+        // the track was read, then the run went straight, unsaid).
+        if cfg.route.kind == cabin::cycle::route::RouteKind::Track {
+            return Err(
+                "parameter set/config: route.kind = \"track\": the FMU's car drives the \
+                 importer's speed_mps and heading_deg, not a track's laps; leave route.kind \
+                 \"straight\" and give the heading as the input heading_deg"
+                    .into(),
+            );
+        }
         for i in Input::ALL {
             if !self.set_by_importer[i as usize] {
                 self.inputs[i as usize] = input_of_config(i, &cfg);

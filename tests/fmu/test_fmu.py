@@ -238,6 +238,16 @@ def test_missing_config_file_is_an_error_naming_it(unzipped, md, tmp_path):
     i.fmu.freeInstance()
 
 
+def test_a_track_route_is_refused_not_run_straight(unzipped, md):
+    # userpass16 #3: the track was read, then the importer's speed ran on a straight road.
+    i = Instance(unzipped, md, "track", set='route.kind="track"')
+    with pytest.raises(FMICallException) as e:
+        i.fmu.enterInitializationMode(startTime=0.0)
+    assert e.value.status == 3  # fmi3Error
+    assert any('route.kind = "track"' in m and "heading_deg" in m for m in i.log), i.log
+    i.fmu.freeInstance()
+
+
 def test_nan_input_is_an_error_and_the_run_goes_on(unzipped, md):
     i = Instance(unzipped, md, "nan")
     i.start()
