@@ -209,5 +209,8 @@ def keys(prefix=None):
 
 
 def cycles(cycles_dir="cycles"):
-    """The drive cycles, shipped and in ``cycles_dir``, with their statistics."""
-    return pl.DataFrame(json.loads(_native.cycles(os.fspath(cycles_dir))))
+    """The drive cycles, shipped and in ``cycles_dir``, with their statistics; a file there
+    that does not read is a CabinWarning naming it, as ``cabin cycles`` warns of it."""
+    listed, bad = _native.cycles(os.fspath(cycles_dir))
+    _warn(bad, stacklevel=3)
+    return pl.DataFrame(json.loads(listed))

@@ -12,6 +12,46 @@ use pyo3::prelude::*;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
+/// `f` on a thread of its own, off the interpreter (other Python threads run meanwhile),
+/// while this thread looks for signals every 50 ms: Ctrl-C sets `stop`, which ends the run
+/// as a signal ends `cabin play`'s, and once `f` has returned raises `KeyboardInterrupt`
+/// (userpass16 #1: the run went on to its end holding the GIL, and only then was
+/// interrupted).
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    stop: &AtomicBool,
+    f: impl FnOnce() -> T + Send,
+) -> PyResult<T> {
+    use std::sync::atomic::Ordering;
+    let done = AtomicBool::new(false);
+    let me = std::thread::current();
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(|| {
+            let r = f();
+            done.store(true, Ordering::SeqCst);
+            me.unpark();
+            r
+        });
+        let mut interrupted = None;
+        while !done.load(Ordering::SeqCst) {
+            py.detach(|| std::thread::park_timeout(std::time::Duration::from_millis(50)));
+            if interrupted.is_none()
+                && let Err(e) = py.check_signals()
+            {
+                stop.store(true, Ordering::SeqCst);
+                interrupted = Some(e);
+            }
+        }
+        let r = worker
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p));
+        match interrupted {
+            Some(e) => Err(e),
+            None => Ok(r),
+        }
+    })
+}
+
 fn err(e: String) -> PyErr {
     PyValueError::new_err(e)
 }
@@ -27,8 +67,9 @@ fn err_after(e: String, warnings: &[String]) -> PyErr {
 /// numbers (gear, flags).
 #[pyfunction]
 #[pyo3(signature = (cycle, configs, climate, sets, cycles_dir, rate_hz, repeat))]
-#[allow(clippy::type_complexity)]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
 fn play(
+    py: Python<'_>,
     cycle: String,
     configs: Vec<String>,
     climate: Option<String>,
@@ -61,8 +102,9 @@ fn play(
         }
     };
     let stop = AtomicBool::new(false);
-    let (done, warnings) =
-        collect_warnings(|| cabin::play::run_observed(&opts, &stop, Some(&mut observe)));
+    let (done, warnings) = interruptible(py, &stop, || {
+        collect_warnings(|| cabin::play::run_observed(&opts, &stop, Some(&mut observe)))
+    })?;
     let done = done.map_err(|e| err_after(e, &warnings))?;
     if let Some(why) = &done.summary.incomplete {
         return Err(err_after(why.clone(), &warnings));
@@ -83,8 +125,9 @@ fn play(
 /// columns, empty).
 #[pyfunction]
 #[pyo3(signature = (cycles, climates, configs, sets, grid, cycles_dir, jobs))]
-#[allow(clippy::type_complexity)]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
 fn sweep(
+    py: Python<'_>,
     cycles: Vec<String>,
     climates: Vec<String>,
     configs: Vec<String>,
@@ -109,7 +152,13 @@ fn sweep(
         progress: false,
         shard: Shard::default(),
     };
-    let (r, warnings) = collect_warnings(|| cabin::report::sweep::run(&o));
+    for (key, values) in &o.grid {
+        cabin::report::sweep::distinct(&format!("grid {key:?}"), values).map_err(err)?;
+    }
+    let stop = AtomicBool::new(false);
+    let (r, warnings) = interruptible(py, &stop, || {
+        collect_warnings(|| cabin::report::sweep::run_until(&o, &stop))
+    })?;
     let r = r.map_err(|e| err_after(e, &warnings))?;
     if let Some(e) = r.errors.first() {
         return Err(err_after(e.clone(), &warnings));
@@ -179,12 +228,21 @@ fn keys_refusal(prefix: String) -> Option<String> {
     cabin::cli::listing(Some(&prefix)).err()
 }
 
-/// The drive cycles (shipped and in `cycles_dir`) with their statistics, as JSON.
+/// The drive cycles (shipped and in `cycles_dir`) with their statistics, as JSON, and a
+/// warning for each file there that does not read (as `cabin cycles` warns; userpass16 #7).
 #[pyfunction]
-fn cycles(cycles_dir: String) -> PyResult<String> {
+fn cycles(cycles_dir: String) -> PyResult<(String, Vec<String>)> {
     let list = cabin::cycle::list(std::path::Path::new(&cycles_dir));
     let ok: Vec<_> = list.iter().filter_map(|r| r.as_ref().ok()).collect();
-    serde_json::to_string(&ok).map_err(|e| err(e.to_string()))
+    let bad = list
+        .iter()
+        .filter_map(|r| r.as_ref().err())
+        .cloned()
+        .collect();
+    Ok((
+        serde_json::to_string(&ok).map_err(|e| err(e.to_string()))?,
+        bad,
+    ))
 }
 
 #[pymodule]

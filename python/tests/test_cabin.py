@@ -250,3 +250,44 @@ def test_warnings_come_before_an_error():
         with pytest.raises(ValueError, match="cabin CO₂ at"):
             cabin.play(cycle="park:60", set=sealed)
     assert got[0].filename == __file__, got[0].filename
+
+
+def test_a_grid_value_given_twice_is_refused_as_the_command_refuses_it():
+    # userpass16 #5: three identical runs; `cabin sweep --grid ambient.t_c=20,20.0` refuses.
+    with pytest.raises(ValueError, match="the value 20 is given twice"):
+        cabin.sweep(cycle="lap", grid={"ambient.t_c": [20, 20.0]})
+
+
+def test_ctrl_c_stops_a_sweep_at_once():
+    # userpass16 #1: the interrupt came only after the whole sweep had run, the GIL held.
+    import signal
+    import sys
+    import time
+
+    child = (
+        "import cabin, time\n"
+        "t = time.time()\n"
+        "try:\n"
+        "    cabin.sweep('udds', grid={'ambient.t_c': list(range(-40, 56))},"
+        " set={'sim.dt_s': 0.01}, jobs=1)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted')\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    p.send_signal(signal.SIGINT)
+    sent = time.time()
+    out, _ = p.communicate(timeout=120)
+    assert out.strip() == "interrupted", out
+    # The whole grid takes minutes at dt 0.01 s; a stop is one step of each worker's run.
+    assert time.time() - sent < 10.0
+
+
+def test_a_user_cycle_that_does_not_read_is_a_warning(tmp_path):
+    # userpass16 #7: it was dropped from the list without a word; `cabin cycles` warns.
+    (tmp_path / "typo.csv").write_text("time_s,speed_mps\n0,0\n1,abc\n")
+    with pytest.warns(cabin.CabinWarning, match="typo.csv"):
+        df = cabin.cycles(tmp_path)
+    assert "typo" not in df["name"].to_list()
+    assert "udds" in df["name"].to_list()

@@ -27,8 +27,13 @@ pub fn parse_grid(spec: &str) -> Result<(String, Vec<String>), String> {
     if k.trim().is_empty() || values.is_empty() {
         return Err(format!("--grid {spec}: expected KEY=V1,V2,..."));
     }
-    // A value given twice (as written, or as the same number: 1 and 1.0) would run each of
-    // its runs twice, unsaid (userpass12 #13); the same key in two --grids is refused too.
+    distinct(&format!("--grid {spec}"), &values)?;
+    Ok((k.trim().to_string(), values))
+}
+
+/// No value of a grid dimension given twice, as written or as the same number (1 and 1.0):
+/// each of its runs would run twice, unsaid (userpass12 #13). `what` names the dimension.
+pub fn distinct(what: &str, values: &[String]) -> Result<(), String> {
     let same = |a: &str, b: &str| {
         a == b || matches!((a.parse::<f64>(), b.parse::<f64>()), (Ok(x), Ok(y)) if x == y)
     };
@@ -40,11 +45,11 @@ pub fn parse_grid(spec: &str) -> Result<(String, Vec<String>), String> {
                 format!(" (as {b})")
             };
             return Err(format!(
-                "--grid {spec}: the value {a} is given twice{again}: its runs would run twice"
+                "{what}: the value {a} is given twice{again}: its runs would run twice"
             ));
         }
     }
-    Ok((k.trim().to_string(), values))
+    Ok(())
 }
 
 /// `v` split at its commas outside brackets and quotes: a list-valued key's values stay whole

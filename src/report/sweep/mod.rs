@@ -10,7 +10,9 @@ mod rows;
 mod sink;
 mod workers;
 
-pub use grid::{Job, grid_id, grid_len, job_at, jobs, mode_per_run, parse_grid, weather_axes};
+pub use grid::{
+    Job, distinct, grid_id, grid_len, job_at, jobs, mode_per_run, parse_grid, weather_axes,
+};
 pub use rows::{fields_of, number};
 pub use workers::run_until;
 
