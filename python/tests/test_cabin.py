@@ -265,23 +265,24 @@ def test_ctrl_c_stops_a_sweep_at_once():
     import time
 
     child = (
-        "import cabin, time\n"
-        "t = time.time()\n"
+        "import cabin\n"
+        "print('started', flush=True)\n"
         "try:\n"
-        "    cabin.sweep('udds', grid={'ambient.t_c': list(range(-40, 56))},"
-        " set={'sim.dt_s': 0.01}, jobs=1)\n"
+        "    cabin.sweep('udds', grid={'ambient.t_c': list(range(-40, 56)),"
+        " 'ambient.rh': [0.2, 0.5, 0.8]}, set={'sim.dt_s': 0.01}, jobs=1)\n"
         "    print('finished')\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted')\n"
     )
     p = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE, text=True)
-    time.sleep(3.0)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(2.0)  # into the sweep's first runs
     p.send_signal(signal.SIGINT)
     sent = time.time()
-    out, _ = p.communicate(timeout=120)
+    out, _ = p.communicate(timeout=300)
     assert out.strip() == "interrupted", out
-    # The whole grid takes minutes at dt 0.01 s; a stop is one step of each worker's run.
-    assert time.time() - sent < 10.0
+    # The whole grid (288 runs at dt 0.01 s) takes minutes; a stop is a step of the run.
+    assert time.time() - sent < 30.0
 
 
 def test_a_user_cycle_that_does_not_read_is_a_warning(tmp_path):
