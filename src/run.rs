@@ -262,6 +262,19 @@ pub fn load_cycle(spec: &str, cycles_dir: &Path, repeat: usize) -> Result<Cycle,
         return Err("--repeat must be at least 1".into());
     }
     let c = cycle::load(spec, cycles_dir)?;
+    // A user's file named as a shipped cycle is not the one that runs: said.
+    let shadowed = cycle::shadowed(cycles_dir);
+    for phase in spec.split('+').map(str::trim) {
+        if let Some(p) = shadowed
+            .iter()
+            .find(|p| p.file_stem().is_some_and(|s| s == phase))
+        {
+            crate::output::stdio::warn(&format!(
+                "warning: --cycle {phase} runs the shipped cycle; {}",
+                cycle::shadowed_note(p)
+            ));
+        }
+    }
     let total = c.duration_s() * repeat as f64;
     if total > MAX_RUN_S {
         return Err(format!(

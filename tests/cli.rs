@@ -1120,3 +1120,37 @@ fn negative_flag_values_get_the_flag_s_message() {
     // A flag's own value still may not be another flag.
     run(&["play", "--cycle", "lap", "--rate", "-q"], &["--rate"]);
 }
+
+/// A user's `cycles/udds.csv` that is not the shipped text is never read (the name runs the
+/// shipped cycle): `cabin cycles` and `play --cycle udds` say so; the shipped file itself, as
+/// a checkout has it, is not warned of (userpass15 #5).
+#[test]
+fn a_file_named_as_a_shipped_cycle_is_said_to_be_unused() {
+    let d = tmp("shadowed");
+    let root = env!("CARGO_MANIFEST_DIR");
+    fs::create_dir_all(d.join("cycles")).unwrap();
+    fs::copy(format!("{root}/cycles/udds.csv"), d.join("cycles/udds.csv")).unwrap();
+    let quiet = cabin(&d, &["cycles"]);
+    assert!(quiet.status.success());
+    assert!(!stderr(&quiet).contains("not used"), "{}", stderr(&quiet));
+    fs::copy(format!("{root}/cycles/sc03.csv"), d.join("cycles/udds.csv")).unwrap();
+    let listed = cabin(&d, &["cycles"]);
+    assert!(
+        stderr(&listed).contains("cycles/udds.csv: not used: `udds` names the shipped cycle"),
+        "{}",
+        stderr(&listed)
+    );
+    let o = cabin(
+        &d,
+        &["play", "--cycle", "udds", "-q", "--summary", "s.json"],
+    );
+    assert!(o.status.success());
+    assert!(
+        stderr(&o).contains("--cycle udds runs the shipped cycle"),
+        "{}",
+        stderr(&o)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+    assert_eq!(s["duration_s"], 1369.0);
+}

@@ -601,7 +601,53 @@ pub fn list(cycles_dir: &Path) -> Vec<Result<CycleStats, String>> {
     for p in user_files(cycles_dir) {
         out.push(load_path(&p).map(|c| c.stats(&p.display().to_string())));
     }
+    out.extend(shadowed(cycles_dir).iter().map(|p| Err(shadowed_note(p))));
     out
+}
+
+/// The files in `cycles_dir` named as a shipped cycle (`cycles/udds.csv`) but not its text: the
+/// name runs the shipped cycle, so such a file is never read (userpass15 #5: a measured
+/// variant saved as `udds.csv` ran EPA's trace, unsaid). The shipped files themselves, as a
+/// checkout of cabin has them in `cycles/`, are not.
+pub fn shadowed(cycles_dir: &Path) -> Vec<PathBuf> {
+    let Ok(rd) = std::fs::read_dir(cycles_dir) else {
+        return Vec::new();
+    };
+    let mut out: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned());
+            let ext_ok = p
+                .extension()
+                .is_some_and(|e| CYCLE_EXTENSIONS.iter().any(|x| e.eq_ignore_ascii_case(x)));
+            let Some(stem) = stem.filter(|s| ext_ok && builtin_names().contains(&s.as_str()))
+            else {
+                return false;
+            };
+            let shipped = match SHIPPED.iter().find(|s| s.name == stem) {
+                Some(s) => Some(s.text.as_bytes()),
+                None if stem == "lap" => Some(LAP_TOML.as_bytes()),
+                None => None,
+            };
+            p.is_file() && std::fs::read(p).ok().as_deref() != shipped
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// What [`shadowed`] says of a file.
+pub fn shadowed_note(p: &Path) -> String {
+    let name = p
+        .file_stem()
+        .map(|s| s.to_string_lossy())
+        .unwrap_or_default();
+    format!(
+        "{}: not used: `{name}` names the shipped cycle; give the file as --cycle ./{} (or \
+         rename it)",
+        p.display(),
+        p.display()
+    )
 }
 
 #[cfg(test)]
