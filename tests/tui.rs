@@ -365,6 +365,24 @@ fn a_single_run_session_names_its_trace() {
     );
 }
 
+/// A restart after the ambient changed says the cabin starts at the config's air, not the
+/// dashboard's (userpass15 #3: a pull-down from 30 °C in 32 °C air was read as from 32 °C).
+#[test]
+fn a_restart_says_where_the_cabin_starts_when_the_ambient_changed() {
+    let mut a = app();
+    a.step_once();
+    a.handle(Action::Restart);
+    assert!(!a.status.contains("the cabin starts at"), "{}", a.status);
+    a.handle(Action::AmbientUp);
+    a.handle(Action::Restart);
+    assert!(
+        a.status.contains("the cabin starts at the config's")
+            && a.status.contains("cabin.t_init_c"),
+        "{}",
+        a.status
+    );
+}
+
 /// A later run's numbered trace is checked against the session's inputs: with the cycle
 /// file named `live-2.csv` and `--out live.csv`, a restart runs on without a trace and says
 /// why, and the cycle is left as it was (userpass15 #1: it was overwritten).

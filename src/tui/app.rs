@@ -934,6 +934,16 @@ impl App {
                 keep.len()
             )
         };
+        // The start is soaked to the config's air, the dashboard's ambient a change at 0 s (as
+        // the recording's replay applies it): said, lest a pull-down from the config's
+        // temperature be read as one from the dashboard's (userpass15 #3).
+        let base = self.base_cfg.model_params();
+        if keep.iter().any(|s| s.key() == "ambient.t_c") && base.cabin.t_init_c.is_none() {
+            msg = format!(
+                "{msg}; the cabin starts at the config's {} °C (cabin.t_init_c sets it)",
+                crate::check::shown(base.ambient.t_c)
+            );
+        }
         let problem = closed.as_ref().err().or(opened.as_ref().err()).cloned();
         match problem {
             Some(e) => msg = format!("{msg}; {e}"),
