@@ -72,14 +72,17 @@ impl TrackDef {
         let d: TrackDef =
             toml::from_str(text).map_err(|e| crate::check::toml_error(file, text, &e))?;
         d.validate().map_err(|(seg, m)| {
-            // The line of the segment's `[[segment]]` header, found in one pass.
-            let line = seg.and_then(|n| {
-                text.lines()
+            // The line of the segment's `[[segment]]` header, found in one pass; of a limit
+            // out of range, the line of its key before the first segment (userpass15 #9).
+            let line = match seg {
+                Some(n) => text
+                    .lines()
                     .enumerate()
                     .filter(|(_, l)| l.trim_start().starts_with("[[segment]]"))
                     .nth(n)
-                    .map(|(i, _)| i + 1)
-            });
+                    .map(|(i, _)| i + 1),
+                None => top_key_line(text, &m),
+            };
             match line {
                 Some(l) => format!("{file}: line {l}: {m}"),
                 None => format!("{file}: {m}"),
@@ -89,6 +92,7 @@ impl TrackDef {
     }
 
     /// The limits checked, each problem with the index of its segment when it has one.
+    /// A limit's message starts with its key (`v_max_mps = 0 is out of range …`).
     fn validate(&self) -> Result<(), (Option<usize>, String)> {
         use crate::check::check_range as r;
         let top = |e: String| (None, e);
@@ -221,9 +225,43 @@ impl Track {
     }
 }
 
+/// The line of the top-level key a message starts with (`a_accel_max_mps2 = 0 is out of
+/// range …`), written before the first `[[segment]]`; `None` when there is none.
+fn top_key_line(text: &str, message: &str) -> Option<usize> {
+    let key = message.split([' ', '=']).next().filter(|k| !k.is_empty())?;
+    for (i, l) in text.lines().enumerate() {
+        let l = l.trim_start();
+        if l.starts_with('[') {
+            return None;
+        }
+        if l.strip_prefix(key)
+            .is_some_and(|r| r.trim_start().starts_with('='))
+        {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A limit out of range is named by its line, as a segment's problem is (userpass15 #9).
+    #[test]
+    fn a_limit_out_of_range_names_its_line() {
+        let text = "name = \"t\"\na_lat_max_mps2 = 6.0\na_accel_max_mps2 = 0\n\
+                    a_brake_max_mps2 = 5.0\nv_max_mps = 38.0\n[[segment]]\n\
+                    arc_radius_m = 50\narc_angle_deg = 360\n";
+        let e = TrackDef::parse("t.toml", text).unwrap_err();
+        assert!(
+            e.starts_with("t.toml: line 3: a_accel_max_mps2 = 0 is out of range"),
+            "{e}"
+        );
+        let fixed = text.replace("max_mps2 = 0\n", "max_mps2 = 2\n");
+        let e = TrackDef::parse("t.toml", &fixed.replace("38.0", "0.5")).unwrap_err();
+        assert!(e.starts_with("t.toml: line 5: v_max_mps"), "{e}");
+    }
 
     #[test]
     fn a_circle_closes_and_poses_lie_on_it() {
