@@ -970,6 +970,16 @@ fn plain_type_error(msg: &str) -> String {
             i64::MAX
         );
     }
+    // `--set key=1e400` falls back to text too: a number, but beyond any f64 (userpass15 #13).
+    if let Some(t) = got
+        .strip_prefix("string \"")
+        .and_then(|g| g.strip_suffix('"'))
+        && want.starts_with('f')
+        && t.parse::<f64>().is_ok_and(f64::is_infinite)
+        && !t.trim_start_matches(['+', '-']).starts_with(['i', 'I'])
+    {
+        return format!("{t} is beyond the largest number (about 1.8e308)");
+    }
     let want = match want {
         "f64" | "f32" => "a number",
         "u8" | "u16" | "u32" | "u64" | "usize" | "i32" | "i64" => "a whole number",
@@ -988,6 +998,10 @@ mod plain_errors {
         b.set("ambient.t_c=abc").unwrap();
         let e = b.build().unwrap_err();
         assert!(e.contains("expected a number, not the text \"abc\""), "{e}");
+        let mut b = crate::config::ConfigBuilder::new();
+        b.set("ambient.t_c=1e400").unwrap();
+        let e = b.build().unwrap_err();
+        assert!(e.contains("1e400 is beyond the largest number"), "{e}");
         assert!(e.contains("ambient.t_c"), "{e}");
     }
 
