@@ -233,10 +233,19 @@ pub fn parse(text: &str) -> Result<Track, CycleError> {
     }
     let points = g.points;
     if points.len() < 2 {
+        // A route planner's export is a <rte> of <rtept>s, not the drive (userpass15 #13).
+        let planned = match (points.len(), g.route_points) {
+            (0, n) if n > 0 => format!(
+                "; the file has {n} <rtept> point{} of a planned route (<rte>): cabin reads a \
+                 track, the drive as recorded — export the route as a track",
+                if n == 1 { "" } else { "s" }
+            ),
+            _ => String::new(),
+        };
         return Err(err(
             None,
             format!(
-                "a route needs at least two track points (<trk><trkseg><trkpt>), found {}",
+                "a route needs at least two track points (<trk><trkseg><trkpt>), found {}{planned}",
                 points.len()
             ),
         ));
@@ -267,6 +276,8 @@ struct Reading<'t> {
     points: Vec<TrackPoint>,
     segment_starts: Vec<usize>,
     segments: usize,
+    /// `<rte><rtept>`s seen (a planned route, which is not read: said when it is all there is).
+    route_points: usize,
 }
 
 impl<'t> Reading<'t> {
@@ -308,6 +319,9 @@ impl<'t> Reading<'t> {
             if let Some(w) = which {
                 self.field = Some((w, depth + 1, r.line(pos), String::new()));
             }
+        }
+        if local == "rtept" && parent == Some("rte") {
+            self.route_points += 1;
         }
         if local == "trkpt" && parent == Some("trkseg") && self.point.is_none() {
             let ln = r.line(pos);

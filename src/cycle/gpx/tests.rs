@@ -345,6 +345,15 @@ fn bad_gpx_files_name_the_line() {
             .contains("same <time>")
     );
     assert!(fail(&gpx(ok)).msg.contains("at least two track points"));
+    // A planner's <rte> is said to be one (userpass15 #13).
+    let rte = "<?xml version=\"1.0\"?>\n<gpx version=\"1.1\" creator=\"t\"><rte>\
+               <rtept lat=\"45\" lon=\"13\"/><rtept lat=\"45.01\" lon=\"13\"/></rte></gpx>\n";
+    let e = parse(rte).unwrap_err();
+    assert!(
+        e.msg
+            .contains("found 0; the file has 2 <rtept> points of a planned route"),
+        "{e}"
+    );
     let e = fail(&gpx(&format!("{ok}{ok}")));
     assert!(e.msg.contains("all in one place"), "{e}");
     // A real file with its tracks 12.7 km apart (gpxpy's korita-zbevnica.gpx): refused at
