@@ -456,7 +456,11 @@ impl Instance {
             .as_mut()
             .ok_or("fmi3DoStep before initialization")?;
         let now = self.start_s + run.time_s();
-        if !t.is_finite() || (t - now).abs() > 1e-6 * now.abs().max(1.0) {
+        // Relative to the time run, not to the clock's reading: at a start time of 1e9 s a
+        // tolerance of 1e-6 of `now` let a step 500 s off through (userpass16 #9). The
+        // second term is the round-off of the importer's sum at that magnitude.
+        let tol = 1e-6 * run.time_s().max(1.0) + 1e-12 * now.abs();
+        if !t.is_finite() || (t - now).abs() > tol {
             return Err(format!(
                 "fmi3DoStep at t = {t} s, but the FMU is at t = {now} s"
             ));

@@ -238,6 +238,20 @@ def test_missing_config_file_is_an_error_naming_it(unzipped, md, tmp_path):
     i.fmu.freeInstance()
 
 
+def test_a_step_at_the_wrong_time_is_refused_at_a_large_start_time(unzipped, md):
+    # userpass16 #9: at a start of 1e9 s, doStep(1e9 + 500, 1) was taken.
+    i = Instance(unzipped, md, "late")
+    i.fmu.enterInitializationMode(startTime=1e9)
+    i.fmu.exitInitializationMode()
+    i.fmu.doStep(currentCommunicationPoint=1e9, communicationStepSize=1.0)
+    with pytest.raises(FMICallException) as e:
+        i.fmu.doStep(currentCommunicationPoint=1e9 + 500.0, communicationStepSize=1.0)
+    assert e.value.status == 3
+    i.fmu.doStep(currentCommunicationPoint=1e9 + 1.0, communicationStepSize=1.0)
+    i.fmu.terminate()
+    i.fmu.freeInstance()
+
+
 def test_a_track_route_is_refused_not_run_straight(unzipped, md):
     # userpass16 #3: the track was read, then the importer's speed ran on a straight road.
     i = Instance(unzipped, md, "track", set='route.kind="track"')
