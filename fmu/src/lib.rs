@@ -196,7 +196,13 @@ impl Instance {
                 self.inputs[i as usize] = input_of_config(i, &cfg);
             }
         }
-        self.run = Some(Run::start(Plan::given(cfg))?);
+        let mut run = Run::start(Plan::given(cfg))?;
+        // What the start notes (a weather file's filled hours) goes to the importer's log, as
+        // `cabin play` writes it on standard error (userpass16 #4: it was lost).
+        for w in run.take_notes() {
+            self.warn(&w);
+        }
+        self.run = Some(run);
         for i in Input::ALL {
             if self.set_by_importer[i as usize] {
                 self.apply(i, self.inputs[i as usize])?;

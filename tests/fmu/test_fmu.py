@@ -504,6 +504,23 @@ def test_keys_and_inputs_the_mode_does_not_read_are_warned_of(unzipped, md):
     i.fmu.freeInstance()
 
 
+def test_a_weather_file_s_filled_hours_are_warned_of(unzipped, md, tmp_path):
+    # `cabin play --weather` warns of them on stderr; the FMU said nothing (userpass16 #4).
+    src = REPO / "cycles" / "weather" / "USA_IL_Chicago-OHare.Intl.AP.725300_TMY3.epw"
+    lines = src.read_text().splitlines(True)
+    for k in range(8 + 4780, 8 + 4800):
+        f = lines[k].split(",")
+        f[6] = "99.9"  # the dry bulb's missing code
+        lines[k] = ",".join(f)
+    gap = tmp_path / "gap.epw"
+    gap.write_text("".join(lines))
+    i = Instance(unzipped, md, "gap", set=f"weather.file={gap}")
+    i.start()
+    assert any("Dry Bulb Temperature: 20 hours missing" in m and "filled" in m for m in i.log), i.log
+    i.fmu.terminate()
+    i.fmu.freeInstance()
+
+
 def test_warnings_judge_the_starting_mode_and_return_fmi3warning(unzipped, md):
     # The config's mode was judged before the importer's control_mode start value; and a
     # warning came with fmi3OK (review33 #4, #6).
