@@ -61,13 +61,22 @@ def _value(v):
         return str(int(v))
     if isinstance(v, numbers.Real):
         return repr(float(v))
+    # A list-valued key's value (`vehicle.gear_ratios`): a list, a tuple or a numpy array as
+    # the TOML array it is (str(np.array([4., 2., 1.])) is "[4. 2. 1.]"; userpass16 #10).
+    if hasattr(v, "tolist") and not isinstance(v, (str, bytes)):
+        v = v.tolist()
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
     return str(v)
 
 
 def _sets(set):
     if set is None:
         return []
-    if isinstance(set, dict):
+    if isinstance(set, bytes):
+        set = os.fsdecode(set)
+    # A dict, or any mapping of keys to values (a pandas Series).
+    if hasattr(set, "items") and not isinstance(set, str):
         return [f"{k}={_value(v)}" for k, v in set.items()]
     if isinstance(set, str):
         # One string: KEY=VALUE, or several separated by ";" or newlines (as the FMU's
@@ -94,9 +103,18 @@ def _whole(name, v, least, of="", one=""):
 def _paths(config):
     if config is None:
         return []
-    if isinstance(config, (str, os.PathLike)):
-        return [os.fspath(config)]
-    return [os.fspath(c) for c in config]
+    if isinstance(config, (str, bytes, os.PathLike)):
+        return [os.fsdecode(config)]
+    return [os.fsdecode(c) for c in config]
+
+
+def _cycle(c):
+    """A cycle's name or path as the command line takes it (a path object, bytes)."""
+    if c is None:
+        raise TypeError("cycle: give a cycle's name (cabin.cycles()) or a file's path, not None")
+    if isinstance(c, (bytes, os.PathLike)):
+        return os.fsdecode(c)
+    return str(c)
 
 
 def play(cycle="lap", config=None, set=None, climate=None, rate=1.0, repeat=1,
@@ -106,13 +124,16 @@ def play(cycle="lap", config=None, set=None, climate=None, rate=1.0, repeat=1,
     cycle: a shipped cycle's name (``cabin.cycles()``) or a path to a cycle file;
     config: a config.toml path (or a list of them, later ones win); set: keys over it,
     ``{"ambient.t_c": 35}`` (or ``["ambient.t_c=35"]``); climate: a ``[climates]`` preset;
-    rate: trace rows per simulated second.
+    rate: trace rows per simulated second; repeat: drive the cycle this many times back to
+    back; cycles_dir: the folder of user cycles (``cycles``, as the command line).
 
     Returns (trace, summary): the trace's columns as ``cabin play --out`` writes them, one row
     per output instant, and the summary as ``--summary`` writes it.
     """
+    if isinstance(rate, (bool, np_bool)):
+        raise ValueError(f"rate={rate!r}: give a number of rows per simulated second")
     names, columns, summary, whole, said = _call(
-        _native.play, str(cycle), _paths(config), climate, _sets(set), os.fspath(cycles_dir),
+        _native.play, _cycle(cycle), _paths(config), climate, _sets(set), os.fspath(cycles_dir),
         float(rate), _whole("repeat", repeat, 1))
     _warn(said)
     # The columns the CSV writes as whole numbers (the gear, the 0/1 flags) are integers.
@@ -126,16 +147,23 @@ def sweep(cycle="lap", grid=None, config=None, set=None, climate=None, jobs=None
     """Run a grid as ``cabin sweep`` does: one row per run.
 
     cycle: a name or a list of them; grid: ``{"ambient.t_c": [20, 30, 40],
-    "vehicle.powertrain": ["ice", "ev"]}`` (every combination); climate: a preset name or a
-    list of them. The columns: run, cycle, climate, one per grid key, then the summary's.
+    "vehicle.powertrain": ["ice", "ev"]}`` (every combination; None: one run); config and
+    set: as ``play``'s, for every run; climate: a preset name or a list of them; jobs: worker
+    threads (None: every core); cycles_dir: the folder of user cycles. The columns: run,
+    cycle, climate, one per grid key, then the summary's.
     """
-    cycles_ = [cycle] if isinstance(cycle, (str, os.PathLike)) else list(cycle)
+    if cycle is None:
+        _cycle(cycle)
+    cycles_ = [cycle] if isinstance(cycle, (str, bytes, os.PathLike)) else list(cycle)
     climates = [] if climate is None else [climate] if isinstance(climate, str) else list(climate)
-    axes = [(k, [_value(v) for v in _values(vs)]) for k, vs in (grid or {}).items()]
+    if grid is not None and not hasattr(grid, "items"):
+        raise TypeError(f"grid: give a dict of keys to their values, not {type(grid).__name__}")
+    grid = {} if grid is None else grid
+    axes = [(k, [_value(v) for v in _values(vs)]) for k, vs in grid.items()]
     if jobs is not None:
         every = " (or None for every core)"
         jobs = _whole("jobs", jobs, 1, " of worker threads" + every, " worker thread" + every)
-    rows, fields, said = _call(_native.sweep, [str(c) for c in cycles_], climates,
+    rows, fields, said = _call(_native.sweep, [_cycle(c) for c in cycles_], climates,
                                _paths(config), _sets(set), axes, os.fspath(cycles_dir),
                                jobs or os.cpu_count() or 1)
     _warn(said)
@@ -162,6 +190,8 @@ def _values(vs):
     30 °C, not 3 and 0); so is a number, numpy's scalars included."""
     if isinstance(vs, (str, bytes, bool, np_bool, numbers.Number, os.PathLike)):
         return [vs]
+    if getattr(vs, "ndim", None) == 0:  # a 0-d numpy array: one value
+        return [vs.item()]
     return list(vs)
 
 

@@ -292,3 +292,22 @@ def test_a_user_cycle_that_does_not_read_is_a_warning(tmp_path):
         df = cabin.cycles(tmp_path)
     assert "typo" not in df["name"].to_list()
     assert "udds" in df["name"].to_list()
+
+
+def test_arguments_are_read_as_what_they_are():
+    # userpass16 #10: each of these was misread (bytes iterated as ints, an array as text).
+    import numpy as np
+
+    with pytest.raises(TypeError, match="not None"):
+        cabin.play(None)
+    _, a = cabin.play("lap", set=b"ambient.t_c=35")
+    assert a["t_amb_c"] == 35.0
+    _, b = cabin.play(b"lap", set={"vehicle.gear_ratios": np.array([4.0, 2.0, 1.0]),
+                                   "vehicle.upshift_kmh": (20, 40)})
+    _, c = cabin.play("lap", set="vehicle.gear_ratios=[4,2,1];vehicle.upshift_kmh=[20,40]")
+    assert b["fuel_traction_l"] == c["fuel_traction_l"]
+    assert cabin.sweep(cycle="lap", grid={"ambient.t_c": np.array(25.0)}).height == 1
+    with pytest.raises(TypeError, match="grid: give a dict"):
+        cabin.sweep(cycle="lap", grid=[("ambient.t_c", [20])])
+    with pytest.raises(ValueError, match="rate=True"):
+        cabin.play("lap", rate=True)
