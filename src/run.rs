@@ -135,6 +135,19 @@ pub fn build_config_in(
     Ok(cfg)
 }
 
+/// [`build_config_in`] without a climate preset, the sets and files named in messages by
+/// `origin` (the FMU's `parameter`: "parameter set: ambient.t_c = 90 is out of range …")
+/// instead of as the `--set`s of a command line the FMU does not have (userpass16 #12).
+pub fn build_config_named(
+    files: &[PathBuf],
+    sets: &[String],
+    origin: &str,
+) -> Result<Config, String> {
+    let cfg = build_named(files, None, sets, Some(origin))?;
+    check_start(&cfg, sets)?;
+    Ok(cfg)
+}
+
 /// A start date given (`--start`, a `--set weather.start=`) without a weather file means
 /// nothing (the air and sun are the config's whatever the date): said, not silently
 /// ignored, as sweep says it.

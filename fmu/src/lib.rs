@@ -169,8 +169,7 @@ impl Instance {
             .filter(|s| !s.is_empty())
             .map(String::from)
             .collect();
-        cabin::run::build_config_in(&files, None, &sets)
-            .map_err(|e| format!("parameter set/config: {e}"))
+        cabin::run::build_config_named(&files, &sets, "parameter")
     }
 
     /// The engine of the run, once it exists.
@@ -185,7 +184,7 @@ impl Instance {
         // the track was read, then the run went straight, unsaid).
         if cfg.route.kind == cabin::cycle::route::RouteKind::Track {
             return Err(
-                "parameter set/config: route.kind = \"track\": the FMU's car drives the \
+                "parameter set: route.kind = \"track\": the FMU's car drives the \
                  importer's speed_mps and heading_deg, not a track's laps; leave route.kind \
                  \"straight\" and give the heading as the input heading_deg"
                     .into(),
@@ -675,8 +674,13 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     let inst = Instance::new(name, instance_environment, log_message);
     let token = cstr_arg(instantiation_token).map(|s| s.to_string_lossy().into_owned());
     if token.as_deref() != Some(vars::TOKEN) {
+        // The token as written (it showed Rust's `Some("…")`; userpass16 #12).
+        let given = match &token {
+            Some(t) => format!("`{t}`"),
+            None => "(none)".into(),
+        };
         inst.fail(&format!(
-            "instantiation token {token:?} is not this binary's {:?}: the modelDescription.xml is from another build",
+            "instantiation token {given} is not this binary's `{}`: the modelDescription.xml is from another build",
             vars::TOKEN
         ));
         return std::ptr::null_mut();

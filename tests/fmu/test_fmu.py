@@ -225,7 +225,8 @@ def test_out_of_range_parameter_is_an_error_with_cabins_message(unzipped, md):
     with pytest.raises(FMICallException) as e:
         i.fmu.enterInitializationMode(startTime=0.0)
     assert e.value.status == 3  # fmi3Error
-    assert any("ambient.t_c = 90" in m and "allowed -40 to 55" in m for m in i.log), i.log
+    assert any("parameter set: ambient.t_c = 90" in m and "allowed -40 to 55" in m
+               and "--set" not in m for m in i.log), i.log
     i.fmu.freeInstance()
 
 
@@ -250,6 +251,17 @@ def test_a_step_at_the_wrong_time_is_refused_at_a_large_start_time(unzipped, md)
     i.fmu.doStep(currentCommunicationPoint=1e9 + 1.0, communicationStepSize=1.0)
     i.fmu.terminate()
     i.fmu.freeInstance()
+
+
+def test_a_wrong_token_is_named_as_written(unzipped, md):
+    # userpass16 #12: the message showed Rust's `Some("…")`.
+    log = []
+    fmu = FMU3Slave(guid="{wrong}", unzipDirectory=unzipped,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="tok")
+    with pytest.raises(Exception):
+        fmu.instantiate(logMessage=lambda env, status, category, message: log.append(message.decode()))
+    assert any("instantiation token `{wrong}` is not this binary's `" in m for m in log), log
+    fmu.freeLibrary()
 
 
 def test_a_track_route_is_refused_not_run_straight(unzipped, md):

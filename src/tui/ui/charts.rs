@@ -388,6 +388,8 @@ pub fn psychro_chart(f: &mut Frame, area: Rect, app: &App, th: &Theme) {
                 ctx.print(t + 0.8, w * 1e3 + 0.8, Span::styled(label, st));
             }
             ctx.print(t_lo, w_hi, format!("{w_hi:.0} g/kg"));
+            // Both ends of the temperature axis, so its range reads (userpass15 #13).
+            ctx.print(t_lo, 0.0, format!("{t_lo:.0} °C"));
             ctx.print(t_hi - 8.0, 0.0, format!("{t_hi:.0} °C"));
         });
     f.render_widget(canvas, area);
