@@ -567,28 +567,35 @@ pub fn load_path(p: &Path) -> Result<Cycle, String> {
 /// The extensions a cycle file may have.
 pub const CYCLE_EXTENSIONS: [&str; 4] = ["csv", "txt", "toml", "gpx"];
 
-/// The user's cycle files in `cycles_dir` that are not shipped ones, sorted: only files with
-/// a cycle's extension (not the `weather/`, `routes/` or `licenses/` folders, nor
-/// PROVENANCE.md).
-pub fn user_files(cycles_dir: &Path) -> Vec<PathBuf> {
+/// The files in `cycles_dir` with a cycle's extension (not the `weather/`, `routes/` or
+/// `licenses/` folders, nor PROVENANCE.md), each with its stem, sorted.
+fn cycle_files(cycles_dir: &Path) -> Vec<(PathBuf, String)> {
     let Ok(rd) = std::fs::read_dir(cycles_dir) else {
         return Vec::new();
     };
-    let mut extra: Vec<PathBuf> = rd
+    let mut out: Vec<(PathBuf, String)> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
-            let stem = p
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let ext_ok = p
-                .extension()
-                .is_some_and(|e| CYCLE_EXTENSIONS.iter().any(|x| e.eq_ignore_ascii_case(x)));
-            p.is_file() && ext_ok && !builtin_names().contains(&stem.as_str())
+            p.is_file()
+                && p.extension()
+                    .is_some_and(|e| CYCLE_EXTENSIONS.iter().any(|x| e.eq_ignore_ascii_case(x)))
+        })
+        .map(|p| {
+            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned());
+            (p, stem.unwrap_or_default())
         })
         .collect();
-    extra.sort();
-    extra
+    out.sort();
+    out
+}
+
+/// The user's cycle files in `cycles_dir` that are not shipped ones, sorted.
+pub fn user_files(cycles_dir: &Path) -> Vec<PathBuf> {
+    cycle_files(cycles_dir)
+        .into_iter()
+        .filter(|(_, stem)| !builtin_names().contains(&stem.as_str()))
+        .map(|(p, _)| p)
+        .collect()
 }
 
 /// Every cycle `cabin cycles` lists: the shipped and generated ones, then the user's files in
@@ -610,30 +617,21 @@ pub fn list(cycles_dir: &Path) -> Vec<Result<CycleStats, String>> {
 /// variant saved as `udds.csv` ran EPA's trace, unsaid). The shipped files themselves, as a
 /// checkout of cabin has them in `cycles/`, are not.
 pub fn shadowed(cycles_dir: &Path) -> Vec<PathBuf> {
-    let Ok(rd) = std::fs::read_dir(cycles_dir) else {
-        return Vec::new();
-    };
-    let mut out: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned());
-            let ext_ok = p
-                .extension()
-                .is_some_and(|e| CYCLE_EXTENSIONS.iter().any(|x| e.eq_ignore_ascii_case(x)));
-            let Some(stem) = stem.filter(|s| ext_ok && builtin_names().contains(&s.as_str()))
-            else {
+    cycle_files(cycles_dir)
+        .into_iter()
+        .filter(|(p, stem)| {
+            if !builtin_names().contains(&stem.as_str()) {
                 return false;
-            };
+            }
             let shipped = match SHIPPED.iter().find(|s| s.name == stem) {
                 Some(s) => Some(s.text.as_bytes()),
                 None if stem == "lap" => Some(LAP_TOML.as_bytes()),
                 None => None,
             };
-            p.is_file() && std::fs::read(p).ok().as_deref() != shipped
+            std::fs::read(p).ok().as_deref() != shipped
         })
-        .collect();
-    out.sort();
-    out
+        .map(|(p, _)| p)
+        .collect()
 }
 
 /// What [`shadowed`] says of a file.
